@@ -156,6 +156,9 @@ pub fn scenario(args: &RunArgs) -> Result<Scenario, Usage> {
         s.flavour = Some(f.clone());
     }
     if let Some(tol) = args.tol {
+        s.tolerances.accuracy = tol;
+    }
+    if let Some(tol) = args.state_tol {
         s.tolerances.state = tol;
     }
     Ok(s)

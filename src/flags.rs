@@ -208,10 +208,15 @@ pub struct RunArgs {
     /// Second-formulation flavour by name (see `xval list`).
     #[arg(long, value_name = "NAME")]
     pub flavour: Option<String>,
-    /// Largest allowed engine-vs-reference state error (overrides the scenario's).
-    #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = number)]
+    /// Accuracy asked for: the largest allowed error of each state component as a fraction
+    /// of its scale, inside the trust horizon (overrides the scenario's; default 0.01).
+    #[arg(long, value_name = "FRACTION", allow_hyphen_values = true, value_parser = number)]
     pub tol: Option<f64>,
-    /// Exit 1 when the verdict is not `pass`.
+    /// Regression band of the overall state error, SI (the band verdict; overrides the
+    /// scenario's `tolerances.state`).
+    #[arg(long, value_name = "E", allow_hyphen_values = true, value_parser = number)]
+    pub state_tol: Option<f64>,
+    /// Exit 1 when the (accuracy) verdict is not `pass`.
     #[arg(long)]
     pub check: bool,
     /// Write the scenario as it would run (file and flags applied) to FILE as TOML, and stop.
@@ -381,6 +386,10 @@ pub struct ReportArgs {
     /// Also write the plotted trajectories of every run as CSV under DIR/csv/.
     #[arg(long)]
     pub csv: bool,
+    /// Accuracy asked for in every run: each state component's largest allowed error as a
+    /// fraction of its scale (default: each scenario's, 0.01 unless its file says otherwise).
+    #[arg(long, value_name = "FRACTION", allow_hyphen_values = true, value_parser = number)]
+    pub tol: Option<f64>,
     /// No progress bar (one is drawn on stderr only when it is a terminal).
     #[arg(long)]
     pub quiet: bool,

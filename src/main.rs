@@ -380,13 +380,51 @@ fn human_run(r: &RunReport) -> String {
         "timings: engine {:.4} s ({:.2} µs/step), reference {:.4} s, analytic {:.4} s, total {:.4} s\n",
         t.engine, t.engine_us_per_step, t.reference, t.analytic, t.total
     ));
-    let verdict = match (&r.divergence, r.failures.is_empty()) {
-        (Some(d), _) => format!("diverged: {} at {}: {}", d.side, d.when(), d.reason),
-        (None, true) => "pass".to_string(),
-        (None, false) => format!("fail: {}", r.failures.join("; ")),
+    out.push_str(&accuracy_table(&r.accuracy));
+    let band = match (r.band_verdict, r.band_failures.is_empty()) {
+        (Verdict::Fail, false) => format!("fail: {}", r.band_failures.join("; ")),
+        (v, _) => v.word().to_string(),
     };
-    out.push_str(&format!("verdict: {verdict}\n"));
+    out.push_str(&format!(
+        "band verdict (regression band, tolerances.state = {} SI): {band}\n",
+        Num(s.tolerance_state)
+    ));
+    let a = &r.accuracy;
+    let verdict = match (a.verdict, &a.reason) {
+        (Verdict::Diverged, Some(reason)) => format!("diverged: {reason}"),
+        (Verdict::Fail, _) => format!("fail: {}", a.failures.join("; ")),
+        (v, _) => v.word().to_string(),
+    };
+    out.push_str(&format!("verdict (accuracy): {verdict}\n"));
     out
+}
+
+/// The accuracy verdict's table: per component, the error over the judged window beside its
+/// scale and tolerance, each with its unit.
+fn accuracy_table(a: &compare::accuracy::Accuracy) -> String {
+    let rows: Vec<Vec<String>> = a
+        .components
+        .iter()
+        .map(|c| {
+            vec![
+                c.name.clone(),
+                format!("{:.3e} {}", c.error, c.unit),
+                format!("{:.3e} {} ({})", c.scale, c.unit, c.scale_from.words()),
+                format!("{:.3e} {}", c.tolerance, c.unit),
+                format!("{:.2e}", c.relative),
+                if c.error <= c.tolerance { "ok" } else { "FAIL" }.to_string(),
+            ]
+        })
+        .collect();
+    format!(
+        "\naccuracy over {}, tolerance {} × each component's scale:\n{}",
+        a.window.words(),
+        Num(a.relative_tolerance),
+        table(
+            &["component", "error", "scale", "tolerance", "error/scale", ""],
+            &rows
+        )
+    )
 }
 
 fn report(args: &ReportArgs) -> Result<ExitCode, Usage> {
@@ -398,7 +436,13 @@ fn report(args: &ReportArgs) -> Result<ExitCode, Usage> {
         Some(dir) => Some(compare::scenario_file::load_dir(dir)?),
         None => None,
     };
-    let plan = report::plan(scenarios)?;
+    let mut plan = report::plan(scenarios)?;
+    if let Some(tol) = args.tol {
+        let tol = config::tolerance("--tol", tol)?;
+        for s in &mut plan {
+            s.tolerances.accuracy = tol;
+        }
+    }
     let out_error = |e: report::WriteError| Usage(format!("--out: {e}"));
     report::prepare_dir(&args.out).map_err(out_error)?;
     let bar = Arc::new(progress::Bar::new("report", args.quiet));

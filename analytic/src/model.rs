@@ -22,7 +22,7 @@ pub enum Kind {
 }
 
 /// One named component of a state, input or output vector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Var {
     /// ASCII name used on the command line and in JSON (`q`, `qdot`, `theta`).
     pub name: &'static str,
@@ -30,12 +30,29 @@ pub struct Var {
     pub symbol: &'static str,
     /// SI unit (`rad`, `m/s`, `1` for dimensionless).
     pub unit: &'static str,
+    /// The component's natural size, in [`Var::unit`], where the book gives one: the scale
+    /// the accuracy verdict divides this component's error by. `None`: the scale is taken from
+    /// the reference trajectory (its range over the run).
+    pub scale: Option<f64>,
 }
 
 impl Var {
     /// A component with its ASCII name, the book's symbol and its SI unit.
     pub const fn new(name: &'static str, symbol: &'static str, unit: &'static str) -> Self {
-        Var { name, symbol, unit }
+        Var {
+            name,
+            symbol,
+            unit,
+            scale: None,
+        }
+    }
+
+    /// The same component with a declared scale (in its unit), for the accuracy verdict.
+    pub const fn with_scale(self, scale: f64) -> Self {
+        Var {
+            scale: Some(scale),
+            ..self
+        }
     }
 }
 

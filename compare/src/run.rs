@@ -8,6 +8,7 @@ use analytic::{Kind, Method, StepError, Stepper};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize};
 
+use crate::accuracy::{Accuracy, AccuracyTracker};
 use crate::error::ScenarioError;
 use crate::metrics::{Drift, DriftAccumulator, ErrorAccumulator, ErrorMetrics, MaxAccumulator};
 use crate::scenario::Resolved;
@@ -49,8 +50,20 @@ pub enum Verdict {
     Pass,
     /// A metric exceeded its tolerance (see [`RunReport::failures`]).
     Fail,
-    /// A side became non-finite, left the model's domain or blew up.
+    /// A side became non-finite, left the model's domain or blew up, or a metric is not
+    /// finite.
     Diverged,
+}
+
+impl Verdict {
+    /// `pass`, `fail` or `diverged`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "fail",
+            Verdict::Diverged => "diverged",
+        }
+    }
 }
 
 /// Where and why a run diverged.
@@ -95,6 +108,8 @@ pub struct ScenarioEcho {
     pub pgs_iterations: usize,
     pub reference_rtol: f64,
     pub reference_atol: f64,
+    /// The accuracy asked for, a fraction of each component's scale.
+    pub tolerance_accuracy: f64,
     pub tolerance_state: f64,
     pub tolerance_energy: Option<f64>,
 }
@@ -192,9 +207,17 @@ pub struct RunReport {
     pub exercise: &'static str,
     pub scenario: ScenarioEcho,
     pub metrics: Metrics,
+    /// The accuracy verdict ([`RunReport::accuracy`]'s): the run's verdict.
     pub verdict: Verdict,
-    /// Which tolerances were exceeded, in words.
+    /// Which components exceeded the accuracy tolerance, in words.
     pub failures: Vec<String>,
+    /// Per state component: error, scale and tolerance (see [`crate::accuracy`]).
+    pub accuracy: Accuracy,
+    /// The regression-band verdict: the overall state error against `tolerances.state` (SI,
+    /// mixed units) and the energy drift against `tolerances.energy`.
+    pub band_verdict: Verdict,
+    /// Which band tolerances were exceeded, in words.
+    pub band_failures: Vec<String>,
     pub divergence: Option<Divergence>,
     /// Known engine traps seen while stepping.
     pub audit: Vec<analytic::AuditFlag>,
@@ -363,6 +386,7 @@ pub fn run_with(
         scenario.tolerances.state,
         scenario.reference,
     );
+    let mut accuracy = AccuracyTracker::new(x0);
     let mut twin_time = Duration::ZERO;
     let mut apart = 0.0f64;
     let (n, m) = (info.n(), info.m());
@@ -437,6 +461,7 @@ pub fn run_with(
             let [x_engine, x_reference, x_same_class] = [0, 1, 2].map(|s| block.x(s, j));
             let worst = engine.error.observe(t_next, x_engine, x_reference);
             let worst_same_class = same_class.error.observe(t_next, x_same_class, x_reference);
+            accuracy.observe_reference(x_reference);
             *worst_j = (worst, worst_same_class);
             apart = apart.max(max_abs_diff(x_engine, x_same_class));
             for (s, side) in [&mut engine, &mut reference, &mut same_class]
@@ -470,7 +495,11 @@ pub fn run_with(
         clock.lap(&mut metrics_time);
         for (j, &(worst, worst_same_class)) in worst_at.iter().enumerate().take(complete) {
             let t_next = (k0 + j as u64 + 1) as f64 * dt;
+            // The accuracy is judged over the trust tracker's window: this tick is in it when
+            // the horizon had not been reached before it.
+            let inside = trust.in_window();
             trust.observe(t_next, block.u(j), block.x(1, j), worst, worst_same_class);
+            accuracy.observe_error(t_next, inside, block.x(0, j), block.x(1, j));
         }
         clock.lap(&mut twin_time);
         done += complete as u64;
@@ -501,7 +530,22 @@ pub fn run_with(
         energy_scale: model.energy(x0).map(|_| scale),
         trust: trust.finish(),
     };
-    let (verdict, failures) = judge(scenario, &metrics, divergence.as_ref());
+    let accuracy = accuracy.finish(
+        info.states,
+        scenario.tolerances.accuracy,
+        scenario.reference,
+        metrics.trust.limits_run,
+        divergence
+            .as_ref()
+            .map(|d| format!("{} diverged at {}: {}", d.side, d.when(), d.reason)),
+        &metrics,
+    );
+    let (band_verdict, band_failures) = judge(
+        scenario,
+        &metrics,
+        divergence.as_ref(),
+        accuracy.reason.is_some(),
+    );
     let audit = crate::audit::review(engine.stepper.audit(), &metrics, scenario);
     let total = started.elapsed().as_secs_f64();
     let timings = Timings {
@@ -518,8 +562,11 @@ pub fn run_with(
         exercise: info.exercise,
         scenario: echo(scenario),
         metrics,
-        verdict,
-        failures,
+        verdict: accuracy.verdict,
+        failures: accuracy.failures.clone(),
+        accuracy,
+        band_verdict,
+        band_failures,
         divergence,
         audit,
         timings,
@@ -562,13 +609,15 @@ fn record(
     }
 }
 
-/// The verdict and, for a failure, which tolerances were exceeded.
+/// The band verdict and, for a failure, which band tolerances were exceeded; a side's
+/// divergence or a non-finite metric (`non_finite`) is `diverged`.
 fn judge(
     scenario: &Resolved,
     metrics: &Metrics,
     divergence: Option<&Divergence>,
+    non_finite: bool,
 ) -> (Verdict, Vec<String>) {
-    if divergence.is_some() {
+    if divergence.is_some() || non_finite {
         return (Verdict::Diverged, Vec::new());
     }
     let mut failures = Vec::new();
@@ -624,6 +673,7 @@ pub(crate) fn echo(s: &Resolved) -> ScenarioEcho {
         pgs_iterations: s.engine.pgs_iterations,
         reference_rtol: s.reference.rtol,
         reference_atol: s.reference.atol,
+        tolerance_accuracy: s.tolerances.accuracy,
         tolerance_state: s.tolerances.state,
         tolerance_energy: s.tolerances.energy,
     }

@@ -22,7 +22,15 @@ pub const MAX_PASSES: f64 = MAX_TICKS as f64 * 12.0;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tolerances {
-    /// Largest allowed engine-vs-reference state error, max over time and components, in SI.
+    /// The accuracy the user asks for: the largest allowed error of each state component,
+    /// as a fraction of that component's scale, inside the trust horizon (see
+    /// [`crate::accuracy`]; default [`crate::accuracy::DEFAULT_TOLERANCE`], 1 %). It decides the
+    /// run's verdict.
+    #[serde(default = "default_accuracy")]
+    pub accuracy: f64,
+    /// The regression band of the state error (the `band_verdict`): largest allowed
+    /// engine-vs-reference state error, max over time and components, in SI. It also sets the
+    /// trust horizon (the time the reference is known to this error).
     pub state: f64,
     /// Largest allowed engine energy drift `|E(t) − E(0)| / energy_scale`, when the model has
     /// an energy and the input does no work.
@@ -194,6 +202,7 @@ impl Scenario {
                 ),
             ));
         }
+        check_tolerance("tolerances.accuracy", self.tolerances.accuracy)?;
         check_tolerance("tolerances.state", self.tolerances.state)?;
         if let Some(e) = self.tolerances.energy {
             check_tolerance("tolerances.energy", e)?;
@@ -215,6 +224,10 @@ impl Scenario {
             reference: self.reference,
         })
     }
+}
+
+fn default_accuracy() -> f64 {
+    crate::accuracy::DEFAULT_TOLERANCE
 }
 
 fn check_tolerance(field: &'static str, value: f64) -> Result<(), ScenarioError> {

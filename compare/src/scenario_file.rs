@@ -16,7 +16,8 @@
 //! substeps = 4
 //!
 //! [tolerances]
-//! state = 0.25
+//! accuracy = 0.01                    # each component's error / its scale (the verdict)
+//! state = 0.25                       # the regression band, SI (the band verdict)
 //! ```
 //!
 //! Unknown keys, wrong types and bad values are refused with the file, the line and the key.
@@ -68,6 +69,7 @@ struct EngineFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct TolerancesFile {
+    accuracy: Option<Spanned<f64>>,
     state: Option<Spanned<f64>>,
     energy: Option<Spanned<f64>>,
 }
@@ -165,6 +167,10 @@ pub fn parse(name: &str, text: &str) -> Result<Scenario, FileError> {
     }
     if let Some(t) = file.tolerances {
         let t = t.into_inner();
+        if let Some(v) = t.accuracy {
+            lines.push(("tolerances.accuracy".into(), at(v.span())));
+            s.tolerances.accuracy = v.into_inner();
+        }
         if let Some(v) = t.state {
             lines.push(("tolerances.state".into(), at(v.span())));
             s.tolerances.state = v.into_inner();

@@ -377,6 +377,11 @@ impl TrustTracker {
         }
     }
 
+    /// True until the trust horizon is reached: the next tick still lies in the judged window.
+    pub fn in_window(&self) -> bool {
+        self.horizon.is_none()
+    }
+
     /// The engine's error over the judged window and the time it was reached.
     pub fn judged(&self) -> (f64, f64) {
         (self.judged_max, self.judged_t)

@@ -38,6 +38,7 @@ pub fn cart_pole() -> Scenario {
         Tolerances {
             state: 0.14,
             energy: Some(0.017),
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -67,6 +68,7 @@ pub fn kinematic() -> Scenario {
         Tolerances {
             state: 1.9,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -88,6 +90,7 @@ pub fn high_gain() -> Scenario {
         Tolerances {
             state: 1.7,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }

@@ -31,6 +31,7 @@ pub fn integrator() -> Scenario {
         Tolerances {
             state: 3e-3,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -55,6 +56,7 @@ pub fn second_order() -> Scenario {
         Tolerances {
             state: 0.6,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -80,6 +82,7 @@ pub fn mass_spring() -> Scenario {
         Tolerances {
             state: 1.7,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }

@@ -25,6 +25,7 @@ pub fn pendulum() -> Scenario {
 const PENDULUM_TOLERANCES: Tolerances = Tolerances {
     state: 0.25,
     energy: Some(0.03),
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 /// The pendulum's default through `p = mℓ²q̇` (with m = ℓ = 1, p = q̇: same numbers).

@@ -30,6 +30,7 @@ pub fn segway() -> Scenario {
         Tolerances {
             state: 2.9,
             energy: Some(0.035),
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }

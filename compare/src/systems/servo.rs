@@ -41,6 +41,7 @@ pub fn position() -> Scenario {
         Tolerances {
             state: 0.18,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -64,6 +65,7 @@ pub fn velocity() -> Scenario {
         Tolerances {
             state: 0.09,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -88,6 +90,7 @@ pub fn acceleration() -> Scenario {
         Tolerances {
             state: 0.02,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }

@@ -68,6 +68,7 @@ pub fn omni_robot() -> Scenario {
 const OMNI_ROBOT_TOLERANCES: Tolerances = Tolerances {
     state: 0.35,
     energy: None,
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 /// Moving at 0.5 m/s, turning at `u1 = 0.8 sin(2π·0.1 t)` rad/s (left by up to 2.5 rad and
@@ -97,6 +98,7 @@ pub fn omni_tank() -> Scenario {
 const OMNI_TANK_TOLERANCES: Tolerances = Tolerances {
     state: 0.75,
     energy: None,
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 /// Both crawlers at 1 m/s, then driven in opposition, `u1 = −u2 = 1.5 sin(2π·0.1 t)` rad/s²
@@ -118,6 +120,7 @@ pub fn tank() -> Scenario {
 const TANK_TOLERANCES: Tolerances = Tolerances {
     state: 1.7,
     energy: None,
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 /// The inputs of both cars: steering `δ̇ = 0.3 cos(2π·0.1 t)` rad/s, so that
@@ -149,6 +152,7 @@ pub fn car() -> Scenario {
 const CAR_TOLERANCES: Tolerances = Tolerances {
     state: 0.55,
     energy: None,
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 /// The car's slalom (same inputs) with the trailer in line behind it.
@@ -172,6 +176,7 @@ pub fn car_trailer() -> Scenario {
 const CAR_TRAILER_TOLERANCES: Tolerances = Tolerances {
     state: 0.7,
     energy: None,
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 /// Heading east at 1 m/s across the wind (which blows towards −y), sail out at δv = 0.7 rad,
@@ -200,6 +205,7 @@ pub fn sailboat() -> Scenario {
 const SAILBOAT_TOLERANCES: Tolerances = Tolerances {
     state: 0.55,
     energy: None,
+    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -95,6 +95,7 @@ pub fn dc_motor() -> Scenario {
         Tolerances {
             state: 52.0,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -113,6 +114,7 @@ pub fn dc_motor_fan() -> Scenario {
         Tolerances {
             state: 51.0,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -137,6 +139,7 @@ pub fn rlc() -> Scenario {
         Tolerances {
             state: 0.025,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -160,6 +163,7 @@ pub fn three_tanks() -> Scenario {
         Tolerances {
             state: 1.5e-3,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -183,6 +187,7 @@ pub fn pneumatic_cylinder() -> Scenario {
         Tolerances {
             state: 3.5e3,
             energy: Some(0.1),
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -202,6 +207,7 @@ pub fn fibonacci() -> Scenario {
         Tolerances {
             state: 0.5,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
@@ -220,6 +226,7 @@ pub fn bus_network() -> Scenario {
         Tolerances {
             state: 1e-9,
             energy: None,
+            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
         },
     )
 }
