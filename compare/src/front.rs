@@ -327,7 +327,7 @@ impl shard::Plan for FrontPlan {
         )?;
         let diverged = r.divergence.as_ref().map(|d| d.t);
         Ok(FrontOutcome {
-            verdict: r.verdict,
+            verdict: r.band_verdict,
             error: diverged
                 .is_none()
                 .then_some(r.metrics.trust.judged_error_max),
@@ -671,7 +671,7 @@ fn run_args(base: &Scenario, flavour: &Flavour, point: &FrontPoint) -> Vec<Strin
         point.stabilization_iterations.to_string(),
     );
     push("--pgs-iterations", point.pgs_iterations.to_string());
-    push("--tol", base.tolerances.state.to_string());
+    push("--state-tol", base.tolerances.state.to_string());
     args
 }
 

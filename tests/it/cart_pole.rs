@@ -3,7 +3,7 @@
 use analytic::{Params, checks, registry};
 use compare::Verdict;
 
-use crate::support::{number, run_default, run_study, xval_json};
+use crate::support::{BAND, assert_band, number, run_default, run_study, xval_json};
 
 fn eval(system: &str, state: &str, input: &str) -> Vec<f64> {
     let v = xval_json(&["eval", system, "--state", state, "--input", input, "--json"]);
@@ -66,7 +66,7 @@ fn the_reference_keeps_energy_and_momentum() {
 
 #[test]
 fn default_scenarios_keep_their_measured_errors() {
-    // Measured with `xval run <system> --flavour <flavour>`; within 1.5×.
+    // Measured with `xval run <system> --flavour <flavour>`; within `BAND` either way.
     for (system, flavour, measured, energy) in [
         ("cart-pole", "impulse", 4.546e-2, Some(5.623e-3)),
         ("cart-pole", "multibody", 5.621e-3, Some(1.485e-3)),
@@ -76,22 +76,16 @@ fn default_scenarios_keep_their_measured_errors() {
     ] {
         let r = run_default(system, Some(flavour), |_| {});
         assert_eq!(
-            r.verdict,
+            r.band_verdict,
             Verdict::Pass,
             "{system}/{flavour}: {:?}",
-            r.failures
+            r.band_failures
         );
         let e = r.metrics.engine.error.max;
-        assert!(
-            e <= 1.5 * measured,
-            "{system}/{flavour}: {e:e} > 1.5 × {measured:e}"
-        );
+        assert_band(&format!("{system}/{flavour} error"), e, measured, BAND);
         if let Some(measured) = energy {
             let drift = r.metrics.engine.energy_drift.unwrap().max;
-            assert!(
-                drift <= 1.5 * measured,
-                "{system}/{flavour}: drift {drift:e}"
-            );
+            assert_band(&format!("{system}/{flavour} drift"), drift, measured, BAND);
         }
     }
 }

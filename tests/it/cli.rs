@@ -263,7 +263,7 @@ const BAD_INPUT: &[(&str, &[&str], &[&str])] = &[
     (
         "NaN tolerance",
         &["run", "pendulum", "--tol", "nan"],
-        &["tolerances.state", "NaN", "finite number > 0"],
+        &["tolerances.accuracy", "NaN", "finite number > 0"],
     ),
     (
         "NaN tolerance (file)",

@@ -4,16 +4,16 @@
 use analytic::{Signal, checks, registry};
 use compare::Verdict;
 
-use crate::support::{model, run_default, run_study, xval, xval_json};
+use crate::support::{BAND, assert_band, model, run_default, run_study, xval, xval_json};
 
 /// The engine's max state error in the default scenario of `system` with `flavour`.
 fn default_error(system: &str, flavour: &str) -> f64 {
     let r = run_default(system, Some(flavour), |_| {});
     assert_eq!(
-        r.verdict,
+        r.band_verdict,
         Verdict::Pass,
         "{system}/{flavour}: {:?}",
-        r.failures
+        r.band_failures
     );
     r.metrics.engine.error.max
 }
@@ -111,7 +111,8 @@ fn printed_component_and_matrix_forms_agree() {
 #[test]
 fn default_scenarios_keep_their_measured_errors() {
     // Measured with `xval run <system> --flavour <flavour>` (max state error over the horizon);
-    // each must stay within 1.5× (the runs are deterministic: the margin is for other FPUs).
+    // each must stay within `BAND` either way (the runs are deterministic: the margin is for
+    // other FPUs and the quoted digits; a shrinking error is a regression too).
     for (system, flavour, measured) in [
         ("integrator", "kinematic", 2.8e-15),
         ("integrator", "velocity-motor", 1.0e-3),
@@ -123,10 +124,7 @@ fn default_scenarios_keep_their_measured_errors() {
         ("mass-spring", "linear-damping", 5.437e-1),
     ] {
         let e = default_error(system, flavour);
-        assert!(
-            e <= 1.5 * measured,
-            "{system}/{flavour}: {e:e} > 1.5 × {measured:e}"
-        );
+        assert_band(&format!("{system}/{flavour}"), e, measured, BAND);
     }
 }
 

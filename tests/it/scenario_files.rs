@@ -55,6 +55,8 @@ fn a_saved_scenario_runs_to_the_same_bytes_as_its_flags() {
         "square:amplitude=0.3,period=1.5",
         "--tol",
         "0.4",
+        "--state-tol",
+        "0.5",
     ];
     let mut save = vec!["run"];
     save.extend(flags);

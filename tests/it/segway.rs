@@ -3,7 +3,7 @@
 use analytic::{Params, checks, registry};
 use compare::Verdict;
 
-use crate::support::{number, run_default, run_study, xval, xval_json};
+use crate::support::{BAND, assert_band, number, run_default, run_study, xval, xval_json};
 
 #[test]
 fn eval_gives_the_hand_computed_accelerations() {
@@ -68,19 +68,16 @@ fn the_x_form_has_a_typo_in_alphaddot_and_only_there() {
 
 #[test]
 fn default_scenarios_keep_their_measured_errors() {
-    // Measured with `xval run segway --flavour <flavour>`; within 1.5×.
+    // Measured with `xval run segway --flavour <flavour>`; within `BAND` either way (the
+    // coupling's slip is at round-off: a bound, not a band).
     for (flavour, measured, energy, slip) in [
         ("contact", 2.505e-1, 6.680e-3, 1.11e-2),
         ("coupled", 9.541e-1, 1.164e-2, 1e-12),
     ] {
         let r = run_default("segway", Some(flavour), |_| {});
-        assert_eq!(r.verdict, Verdict::Pass, "{flavour}: {:?}", r.failures);
+        assert_eq!(r.band_verdict, Verdict::Pass, "{flavour}: {:?}", r.band_failures);
         let m = &r.metrics.engine;
-        assert!(
-            m.error.max <= 1.5 * measured,
-            "{flavour}: {:e}",
-            m.error.max
-        );
+        assert_band(&format!("{flavour} error"), m.error.max, measured, BAND);
         // The reference keeps the energy (measured 3.7e-15 of mgℓ).
         let reference = r.metrics.reference_energy_drift.unwrap().max;
         assert!(
@@ -88,11 +85,15 @@ fn default_scenarios_keep_their_measured_errors() {
             "{flavour}: reference drift {reference:e}"
         );
         let drift = m.energy_drift.unwrap().max;
-        assert!(drift <= 1.5 * energy, "{flavour}: drift {drift:e}");
+        assert_band(&format!("{flavour} drift"), drift, energy, BAND);
         // Wheel slip, m/s: the contact's friction lets it creep; the coupling holds it exactly
         // (measured 2.2e-16).
         let residual = m.constraint_residual_max.unwrap();
-        assert!(residual <= 1.5 * slip, "{flavour}: slip {residual:e}");
+        if slip > 1e-12 {
+            assert_band(&format!("{flavour} slip"), residual, slip, BAND);
+        } else {
+            assert!(residual <= slip, "{flavour}: slip {residual:e}");
+        }
     }
 }
 

@@ -2,7 +2,7 @@
 
 use compare::Verdict;
 
-use crate::support::{run_default, run_study, xval_json};
+use crate::support::{BAND, assert_band, run_default, run_study, xval_json};
 
 fn f(system: &str, variant: &str, state: &str, input: &str) -> Vec<f64> {
     let v = xval_json(&[
@@ -73,16 +73,16 @@ fn the_printed_sign_runs_away_and_the_stable_one_does_not() {
 
 #[test]
 fn default_scenarios_keep_their_measured_errors() {
-    // Measured with `xval run <system> --flavour motor`; within 1.5×.
+    // Measured with `xval run <system> --flavour motor`; within `BAND` either way.
     for (system, measured) in [
         ("servo-position", 5.936e-2),
         ("servo-velocity", 2.782e-2),
         ("servo-acceleration", 6.59e-3),
     ] {
         let r = run_default(system, None, |_| {});
-        assert_eq!(r.verdict, Verdict::Pass, "{system}");
+        assert_eq!(r.band_verdict, Verdict::Pass, "{system}");
         let e = r.metrics.engine.error.max;
-        assert!(e <= 1.5 * measured, "{system}: {e:e} > 1.5 × {measured:e}");
+        assert_band(system, e, measured, BAND);
     }
 }
 

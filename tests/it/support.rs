@@ -157,3 +157,25 @@ pub fn proptest_runner(cases: u32) -> TestRunner {
         TestRng::deterministic_rng(RngAlgorithm::ChaCha),
     )
 }
+
+/// Two-sided regression band: `value` within `[measured / margin, measured × margin]`. A metric
+/// that shrinks is a regression too (issue 12 §3): a comparator that under-reports by a factor
+/// `margin` fails this as surely as an engine that got worse.
+pub fn assert_band(what: &str, value: f64, measured: f64, margin: f64) {
+    assert!(
+        margin > 1.0 && measured > 0.0,
+        "{what}: a band needs a margin > 1 and a measured value > 0"
+    );
+    assert!(
+        value >= measured / margin && value <= measured * margin,
+        "{what}: {value:e} outside [{:e}, {:e}] (measured {measured:e}, margin ×{margin})",
+        measured / margin,
+        measured * margin
+    );
+}
+
+/// The margin of the measured-value bands in `tests/it`: the runs are deterministic (the same
+/// bits on this machine), and the measured values are quoted to 3–4 digits; 5 % either way
+/// absorbs the rounding and another platform's `libm` (ulp-level differences), while a 0.5 %
+/// change of a parameter or a metric scaled by 0.1 falls outside.
+pub const BAND: f64 = 1.05;

@@ -42,7 +42,7 @@ fn near_the_top_the_horizon_limits_the_run() {
     assert!((10.0..18.0).contains(&h), "horizon {h}");
     assert!(t.lambda.unwrap() > 1.0);
     assert!(t.judged_t_max <= h + r.scenario.dt);
-    assert_eq!(r.verdict, Verdict::Pass, "{:?}", r.failures);
+    assert_eq!(r.band_verdict, Verdict::Pass, "{:?}", r.band_failures);
 }
 
 #[test]
@@ -60,9 +60,9 @@ fn round_off_amplified_at_the_lyapunov_rate_is_named_and_not_judged() {
     assert!((0.9..1.1).contains(&slope), "slope {slope}");
     assert!(t.exceeded_at.unwrap() > t.horizon.unwrap());
     assert!(
-        r.failures.iter().all(|f| !f.starts_with("state error")),
+        r.band_failures.iter().all(|f| !f.starts_with("state error")),
         "{:?}",
-        r.failures
+        r.band_failures
     );
 }
 

@@ -361,7 +361,7 @@ fn default_scenarios_reproduce_their_measured_divergence() {
         s.flavour = Some(flavour.into());
         let r = run(&s.resolve().unwrap(), RunOptions::default()).unwrap();
         let m = &r.metrics.engine;
-        assert_eq!(r.verdict, compare::Verdict::Pass, "{id}/{flavour}");
+        assert_eq!(r.band_verdict, compare::Verdict::Pass, "{id}/{flavour}");
         assert!(
             (m.error.max / error - 1.0).abs() < 0.05,
             "{id}/{flavour}: error {:e}",
