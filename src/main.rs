@@ -421,7 +421,14 @@ fn accuracy_table(a: &compare::accuracy::Accuracy) -> String {
         a.window.words(),
         Num(a.relative_tolerance),
         table(
-            &["component", "error", "scale", "tolerance", "error/scale", ""],
+            &[
+                "component",
+                "error",
+                "scale",
+                "tolerance",
+                "error/scale",
+                ""
+            ],
             &rows
         )
     )

@@ -171,14 +171,7 @@ impl AccuracyTracker {
         states
             .iter()
             .enumerate()
-            .map(|(i, var)| {
-                scale_of(
-                    var,
-                    self.max[i] - self.min[i],
-                    self.magnitude[i],
-                    reference,
-                )
-            })
+            .map(|(i, var)| scale_of(var, self.max[i] - self.min[i], self.magnitude[i], reference))
             .collect()
     }
 
@@ -269,7 +262,10 @@ fn scale_of(
 /// (`metrics.engine.energy_drift.final = NaN`), or a component's scale or error.
 pub fn non_finite(metrics: &Metrics, components: &[ComponentAccuracy]) -> Option<String> {
     let mut values: Vec<(String, f64)> = Vec::new();
-    for (side, m) in [("engine", &metrics.engine), ("same_class", &metrics.same_class)] {
+    for (side, m) in [
+        ("engine", &metrics.engine),
+        ("same_class", &metrics.same_class),
+    ] {
         let e = &m.error;
         values.push((format!("metrics.{side}.error.max"), e.max));
         values.push((format!("metrics.{side}.error.rms"), e.rms));
@@ -312,7 +308,12 @@ pub fn non_finite(metrics: &Metrics, components: &[ComponentAccuracy]) -> Option
     values
         .into_iter()
         .find(|(_, v)| !v.is_finite())
-        .map(|(name, v)| format!("{name} = {}: a non-finite metric never passes", analytic::Num(v)))
+        .map(|(name, v)| {
+            format!(
+                "{name} = {}: a non-finite metric never passes",
+                analytic::Num(v)
+            )
+        })
 }
 
 #[cfg(test)]

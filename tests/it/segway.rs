@@ -75,7 +75,12 @@ fn default_scenarios_keep_their_measured_errors() {
         ("coupled", 9.541e-1, 1.164e-2, 1e-12),
     ] {
         let r = run_default("segway", Some(flavour), |_| {});
-        assert_eq!(r.band_verdict, Verdict::Pass, "{flavour}: {:?}", r.band_failures);
+        assert_eq!(
+            r.band_verdict,
+            Verdict::Pass,
+            "{flavour}: {:?}",
+            r.band_failures
+        );
         let m = &r.metrics.engine;
         assert_band(&format!("{flavour} error"), m.error.max, measured, BAND);
         // The reference keeps the energy (measured 3.7e-15 of mgℓ).

@@ -60,7 +60,9 @@ fn round_off_amplified_at_the_lyapunov_rate_is_named_and_not_judged() {
     assert!((0.9..1.1).contains(&slope), "slope {slope}");
     assert!(t.exceeded_at.unwrap() > t.horizon.unwrap());
     assert!(
-        r.band_failures.iter().all(|f| !f.starts_with("state error")),
+        r.band_failures
+            .iter()
+            .all(|f| !f.starts_with("state error")),
         "{:?}",
         r.band_failures
     );
