@@ -112,6 +112,23 @@ pub fn base_scenario(args: &ScenarioArgs) -> Result<Scenario, Usage> {
         s.params.retain(|(n, _)| *n != name);
         s.params.push((name, value));
     }
+    for (flag, items, side) in [
+        ("--model-param", &args.model_params, &mut s.model_params),
+        ("--scene-param", &args.scene_params, &mut s.scene_params),
+    ] {
+        let given = parse_params(items).map_err(|e| Usage(e.0.replacen("--param", flag, 1)))?;
+        if let Some((name, _)) = given
+            .iter()
+            .enumerate()
+            .find_map(|(k, p)| given[..k].iter().find(|q| q.0 == p.0))
+        {
+            return Err(Usage(format!("{flag}: parameter '{name}' given twice")));
+        }
+        for (name, value) in given {
+            side.retain(|(n, _)| *n != name);
+            side.push((name, value));
+        }
+    }
     if let Some(v) = &args.variant {
         s.variant = Some(v.clone());
     }

@@ -150,6 +150,13 @@ pub struct ScenarioArgs {
     /// Parameter override NAME=VALUE (book symbols in ASCII; case matters). Repeatable.
     #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub params: Vec<String>,
+    /// A parameter for the model only, NAME=VALUE (on top of --param). Repeatable.
+    #[arg(long = "model-param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub model_params: Vec<String>,
+    /// A parameter for the second formulation (the scene) only, NAME=VALUE (on top of
+    /// --param). Repeatable.
+    #[arg(long = "scene-param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub scene_params: Vec<String>,
     /// Model variant (default: the first; see `xval list`).
     #[arg(long)]
     pub variant: Option<String>,
@@ -220,6 +227,9 @@ pub struct RunArgs {
     /// Write the trajectories of every tick as CSV to FILE.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Skip the agreement verdict (its field and trajectory ladders).
+    #[arg(long)]
+    pub no_agreement: bool,
     #[command(flatten)]
     pub output: OutputArgs,
 }

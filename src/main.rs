@@ -239,6 +239,9 @@ fn run(args: &RunArgs) -> Result<ExitCode, Usage> {
         },
     };
     let mut result = compare::run(&resolved, options)?;
+    if !args.no_agreement {
+        compare::run::add_agreement(&resolved, &mut result);
+    }
     if let (Some(path), Some(tr)) = (&args.csv, result.trajectory.take()) {
         let csv = report::trajectory_csv(&result.scenario.states, &tr);
         report::write_atomically(path, &csv).map_err(|e| Usage(format!("--csv: {e}")))?;
@@ -265,7 +268,7 @@ fn human_run(r: &RunReport) -> String {
     let mut out = format!(
         "{} (exercise {}), flavour {} — {}\n\
          dt = {} s, {} substeps, {} stabilisation iterations, horizon {} s ({} steps)\n\
-         initial state ({}) = {:?}; input {}\n\n",
+         initial state ({}) = {:?}; input {}\n{}\n",
         r.system,
         r.exercise,
         s.flavour,
@@ -278,6 +281,7 @@ fn human_run(r: &RunReport) -> String {
         s.states.join(", "),
         s.initial_state,
         input_words(&s.input),
+        one_sided_words(s),
     );
     let m = &r.metrics;
     let mut rows: Vec<Vec<String>> = m
@@ -377,9 +381,18 @@ fn human_run(r: &RunReport) -> String {
     }
     let t = &r.timings;
     out.push_str(&format!(
-        "timings: engine {:.4} s ({:.2} µs/step), reference {:.4} s, analytic {:.4} s, total {:.4} s\n",
-        t.engine, t.engine_us_per_step, t.reference, t.analytic, t.total
+        "timings: engine {:.4} s ({:.2} µs/step), reference {:.4} s, analytic {:.4} s{}, total {:.4} s\n",
+        t.engine,
+        t.engine_us_per_step,
+        t.reference,
+        t.analytic,
+        t.agreement
+            .map_or(String::new(), |a| format!(", agreement {a:.4} s")),
+        t.total
     ));
+    if let Some(a) = &r.agreement {
+        out.push_str(&a.lines());
+    }
     let verdict = match (&r.divergence, r.failures.is_empty()) {
         (Some(d), _) => format!("diverged: {} at {}: {}", d.side, d.when(), d.reason),
         (None, true) => "pass".to_string(),
@@ -590,4 +603,27 @@ fn bench(args: &BenchArgs) -> Result<ExitCode, Usage> {
         say(&result.table());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `model only: g = 9.9; scene only: l = 1.01` lines of the echo (empty without one-sided
+/// parameters).
+fn one_sided_words(s: &compare::run::ScenarioEcho) -> String {
+    let words = |label: &str, m: &compare::run::OrderedMap| {
+        (!m.is_empty()).then(|| {
+            format!(
+                "{label}: {}\n",
+                m.0.iter()
+                    .map(|(k, v)| format!("{k} = {}", Num(*v)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })
+    };
+    [
+        words("model-only parameters", &s.model_params),
+        words("scene-only parameters", &s.scene_params),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
 }

@@ -20,9 +20,6 @@ pub const STEADY_DRIFT: f64 = 0.05;
 /// 1.86 (20 s) and 1.57 (2 s).
 pub const GROWING: f64 = 1.25;
 
-/// A drift must also stand this far above the reference's own drift to count.
-pub const ABOVE_REFERENCE: f64 = 100.0;
-
 /// The scene's flag that says it applies state-dependent forces as user forces.
 const EXPLICIT_FORCES: &str = "explicit-force-substeps";
 
@@ -31,11 +28,11 @@ pub fn review(mut flags: Vec<AuditFlag>, metrics: &Metrics, scenario: &Resolved)
     let Some(drift) = metrics.engine.energy_drift else {
         return flags;
     };
-    let floor = metrics
-        .reference_energy_drift
-        .map_or(0.0, |d| ABOVE_REFERENCE * d.max);
+    // Never muted by the reference's own drift: a model that does not conserve its energy
+    // makes that rise, and is a finding of the agreement verdict (issue 12 §1a), not a reason
+    // to hide the engine's drift.
     let steady = drift.monotonicity >= STEADY_DRIFT && drift.max >= GROWING * drift.first_half_max;
-    if !steady || drift.max <= floor {
+    if !steady {
         return flags;
     }
     let direction = if drift.signed_final > 0.0 {

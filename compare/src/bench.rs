@@ -97,6 +97,7 @@ pub fn bench(
                 twin: t.twin.min(again.twin),
                 total: t.total.min(again.total),
                 engine_us_per_step: t.engine_us_per_step.min(again.engine_us_per_step),
+                agreement: None,
             };
         }
         let ticks = resolved.ticks.max(1);

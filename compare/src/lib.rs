@@ -19,6 +19,7 @@
 //! baselines), [`report`] (all of it over every system) and [`bench`](mod@bench) (what each side of a run
 //! costs).
 
+pub mod agreement;
 pub mod audit;
 pub mod baseline;
 pub mod bench;

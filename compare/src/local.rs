@@ -110,6 +110,10 @@ pub struct LocalAtStep {
     pub components: Vec<ComponentDistribution>,
     /// `max_i |(x₁,engine − x₀)/dt − f(x₀, u)|`; `None` for a discrete-time model.
     pub field: Option<Distribution>,
+    /// The field error of each state component, in its unit per second (book order; empty
+    /// for a discrete-time model).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub field_components: Vec<Distribution>,
     /// Samples on which a side failed (left the domain, became non-finite), and the first
     /// reason.
     pub failed: usize,
@@ -273,94 +277,20 @@ pub fn local(scenario: &Resolved, spec: &LocalSpec) -> Result<LocalReport, Scena
     }
     let bounds = model.sampling_box();
     let points = sample(scenario, &bounds, spec.samples, spec.seed);
-    let n = info.n();
-    let mut flavours = Vec::new();
-    for flavour in &spec.flavours {
-        let mut steps = Vec::new();
-        for &dt in &spec.dts {
-            let engine = EngineSettings {
-                dt,
-                substeps: spec.substeps,
-                ..scenario.engine
-            };
-            let mut scene = (flavour.build)(&scenario.params, &engine)?;
-            let mut reference = model.reference(dt, scenario.reference);
-            let mut step_errors = Vec::with_capacity(points.len());
-            let mut field_errors = Vec::with_capacity(points.len());
-            let mut component_errors = vec![Vec::with_capacity(points.len()); n];
-            let (mut xe, mut xr, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            let (mut failed, mut first_failure) = (0, None);
-            let mut start = vec![0.0; n];
-            for (k, (x0, u)) in points.iter().enumerate() {
-                let mut stepped = scene.reset(0.0, x0);
-                start.copy_from_slice(x0);
-                if spec.warm {
-                    stepped = stepped.and_then(|()| scene.step(u));
-                    scene.state(&mut start);
-                }
-                let x0 = &start;
-                let stepped = stepped
-                    .and_then(|()| scene.step(u))
-                    .and_then(|()| reference.reset(scene.time() - dt, x0))
-                    .and_then(|()| reference.step(u));
-                if let Err(e) = stepped {
-                    failed += 1;
-                    first_failure.get_or_insert_with(|| format!("sample {k} at {x0:?}: {e}"));
-                    continue;
-                }
-                scene.state(&mut xe);
-                reference.state(&mut xr);
-                let mut worst = 0.0f64;
-                for i in 0..n {
-                    let e = (xe[i] - xr[i]).abs();
-                    component_errors[i].push((e, k));
-                    worst = worst.max(e);
-                }
-                step_errors.push((worst, k));
-                if info.kind == Kind::Continuous {
-                    model.f(0.0, x0, u, &mut f);
-                    let field =
-                        (0..n).fold(0.0f64, |m, i| m.max(((xe[i] - x0[i]) / dt - f[i]).abs()));
-                    field_errors.push((field, k));
-                }
-            }
-            if step_errors.is_empty() {
-                return Err(ScenarioError::field(
-                    "samples",
-                    spec.samples,
-                    format!(
-                        "every sample failed for flavour {}: {}",
-                        flavour.name,
-                        first_failure.unwrap_or_default()
-                    ),
-                ));
-            }
-            steps.push(LocalAtStep {
-                dt,
-                substeps: spec.substeps,
-                step: distribution(&mut step_errors, &points),
-                components: info
-                    .states
-                    .iter()
-                    .zip(&mut component_errors)
-                    .map(|(var, errors)| {
-                        let d = distribution(errors, &points);
-                        ComponentDistribution {
-                            name: var.name,
-                            unit: var.unit,
-                            median: d.median,
-                            p95: d.p95,
-                            max: d.max,
-                        }
-                    })
-                    .collect(),
-                field: (!field_errors.is_empty()).then(|| distribution(&mut field_errors, &points)),
-                failed,
-                first_failure,
-            });
-        }
-        flavours.push(summarise(flavour.name, steps));
-    }
+    let flavours = spec
+        .flavours
+        .iter()
+        .map(|flavour| {
+            measure(
+                scenario,
+                flavour,
+                &points,
+                &spec.dts,
+                spec.substeps,
+                spec.warm,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(LocalReport {
         system: info.id,
         exercise: info.exercise,
@@ -379,13 +309,130 @@ pub fn local(scenario: &Resolved, spec: &LocalSpec) -> Result<LocalReport, Scena
     })
 }
 
+/// A state and the input held over the step from it.
+pub type Point = (Vec<f64>, Vec<f64>);
+
+/// One flavour over the steps `dts` from the given `points` (box samples for [`local`],
+/// states along a trajectory for [`crate::agreement`]): one engine step (the second, after a
+/// warm-up step, when `warm`) against one reference step, and the effective field against `f`.
+/// Scenes are built from the scenario's scene parameters, the model from its own.
+pub fn measure(
+    scenario: &Resolved,
+    flavour: &Flavour,
+    points: &[Point],
+    dts: &[f64],
+    substeps: usize,
+    warm: bool,
+) -> Result<LocalFlavour, ScenarioError> {
+    let model = &scenario.model;
+    let info = model.info();
+    let n = info.n();
+    let mut steps = Vec::new();
+    for &dt in dts {
+        let engine = EngineSettings {
+            dt,
+            substeps,
+            ..scenario.engine
+        };
+        let mut scene = (flavour.build)(&scenario.scene_params, &engine)?;
+        let mut reference = model.reference(dt, scenario.reference);
+        let mut step_errors = Vec::with_capacity(points.len());
+        let mut field_errors = Vec::with_capacity(points.len());
+        let mut component_errors = vec![Vec::with_capacity(points.len()); n];
+        let mut component_fields = vec![Vec::with_capacity(points.len()); n];
+        let (mut xe, mut xr, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut failed, mut first_failure) = (0, None);
+        let mut start = vec![0.0; n];
+        for (k, (x0, u)) in points.iter().enumerate() {
+            let mut stepped = scene.reset(0.0, x0);
+            start.copy_from_slice(x0);
+            if warm {
+                stepped = stepped.and_then(|()| scene.step(u));
+                scene.state(&mut start);
+            }
+            let x0 = &start;
+            let stepped = stepped
+                .and_then(|()| scene.step(u))
+                .and_then(|()| reference.reset(scene.time() - dt, x0))
+                .and_then(|()| reference.step(u));
+            if let Err(e) = stepped {
+                failed += 1;
+                first_failure.get_or_insert_with(|| format!("sample {k} at {x0:?}: {e}"));
+                continue;
+            }
+            scene.state(&mut xe);
+            reference.state(&mut xr);
+            let mut worst = 0.0f64;
+            for i in 0..n {
+                let e = (xe[i] - xr[i]).abs();
+                component_errors[i].push((e, k));
+                worst = worst.max(e);
+            }
+            step_errors.push((worst, k));
+            if info.kind == Kind::Continuous {
+                model.f(0.0, x0, u, &mut f);
+                let mut field = 0.0f64;
+                for i in 0..n {
+                    let e = ((xe[i] - x0[i]) / dt - f[i]).abs();
+                    component_fields[i].push((e, k));
+                    field = field.max(e);
+                }
+                field_errors.push((field, k));
+            }
+        }
+        if step_errors.is_empty() {
+            return Err(ScenarioError::field(
+                "samples",
+                points.len(),
+                format!(
+                    "every sample failed for flavour {}: {}",
+                    flavour.name,
+                    first_failure.unwrap_or_default()
+                ),
+            ));
+        }
+        steps.push(LocalAtStep {
+            dt,
+            substeps,
+            step: distribution(&mut step_errors, points),
+            components: info
+                .states
+                .iter()
+                .zip(&mut component_errors)
+                .map(|(var, errors)| {
+                    let d = distribution(errors, points);
+                    ComponentDistribution {
+                        name: var.name,
+                        unit: var.unit,
+                        median: d.median,
+                        p95: d.p95,
+                        max: d.max,
+                    }
+                })
+                .collect(),
+            field: (!field_errors.is_empty()).then(|| distribution(&mut field_errors, points)),
+            field_components: if field_errors.is_empty() {
+                Vec::new()
+            } else {
+                component_fields
+                    .iter_mut()
+                    .map(|errors| distribution(errors, points))
+                    .collect()
+            },
+            failed,
+            first_failure,
+        });
+    }
+    Ok(summarise(flavour.name, steps))
+}
+
 /// `samples` states inside the model's domain and inputs, from the box.
 fn sample(
     scenario: &Resolved,
     bounds: &SamplingBox,
     samples: usize,
     seed: u64,
-) -> Vec<(Vec<f64>, Vec<f64>)> {
+) -> Vec<Point> {
     let mut rng = SplitMix64::new(seed);
     (0..samples)
         .map_while(|_| analytic::sample::draw(scenario.model.as_ref(), bounds, &mut rng))
@@ -393,7 +440,7 @@ fn sample(
 }
 
 /// Median, p95 (nearest rank) and max of `(error, sample index)`, with the worst sample.
-fn distribution(errors: &mut [(f64, usize)], points: &[(Vec<f64>, Vec<f64>)]) -> Distribution {
+fn distribution(errors: &mut [(f64, usize)], points: &[Point]) -> Distribution {
     errors.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let rank =
         |q: f64| errors[((q * errors.len() as f64).ceil() as usize).clamp(1, errors.len()) - 1].0;

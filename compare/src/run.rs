@@ -84,6 +84,12 @@ pub struct ScenarioEcho {
     pub flavour: &'static str,
     pub flavour_doc: &'static str,
     pub params: OrderedMap,
+    /// Parameters given to the model only (absent when none).
+    #[serde(skip_serializing_if = "OrderedMap::is_empty")]
+    pub model_params: OrderedMap,
+    /// Parameters given to the second formulation only (absent when none).
+    #[serde(skip_serializing_if = "OrderedMap::is_empty")]
+    pub scene_params: OrderedMap,
     pub states: Vec<&'static str>,
     pub initial_state: Vec<f64>,
     pub input: Vec<String>,
@@ -106,6 +112,13 @@ pub struct ScenarioEcho {
 /// `xval --param a12=-inf` reads back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OrderedMap(pub Vec<(&'static str, f64)>);
+
+impl OrderedMap {
+    /// No entries.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+}
 
 impl Serialize for OrderedMap {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -167,6 +180,9 @@ pub struct Timings {
     pub total: f64,
     /// Engine cost per tick, µs.
     pub engine_us_per_step: f64,
+    /// The agreement verdict's own engine steps and references (absent when not decided).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub agreement: Option<f64>,
 }
 
 /// Down-sampled trajectories for plots: time, then per state component.
@@ -199,6 +215,10 @@ pub struct RunReport {
     /// Known engine traps seen while stepping.
     pub audit: Vec<analytic::AuditFlag>,
     pub timings: Timings,
+    /// Do the model and the second formulation describe the same physics (absent when not
+    /// decided: see [`add_agreement`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub agreement: Option<crate::agreement::Agreement>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<Trajectory>,
 }
@@ -321,8 +341,19 @@ impl Clock {
 
 /// Runs a resolved scenario against its flavour's second formulation.
 pub fn run(scenario: &Resolved, options: RunOptions) -> Result<RunReport, ScenarioError> {
-    let engine = (scenario.flavour.build)(&scenario.params, &scenario.engine)?;
+    let engine = (scenario.flavour.build)(&scenario.scene_params, &scenario.engine)?;
     run_with(scenario, engine, options)
+}
+
+/// Decides the agreement verdict of a run's scenario ([`crate::agreement::assess`]) and adds
+/// it to the report, with its cost in [`Timings::agreement`] (`xval run` does this unless
+/// `--no-agreement`).
+pub fn add_agreement(scenario: &Resolved, report: &mut RunReport) {
+    let started = Instant::now();
+    report.agreement = Some(crate::agreement::assess(scenario, scenario.flavour));
+    let spent = started.elapsed().as_secs_f64();
+    report.timings.agreement = Some(spent);
+    report.timings.total += spent;
 }
 
 /// Runs a resolved scenario against `engine`, a second formulation built by the caller (a study
@@ -512,6 +543,7 @@ pub fn run_with(
         twin: twin_time.as_secs_f64(),
         total,
         engine_us_per_step: 1e6 * engine.spent.as_secs_f64() / done.max(1) as f64,
+        agreement: None,
     };
     Ok(RunReport {
         system: info.id,
@@ -523,6 +555,7 @@ pub fn run_with(
         divergence,
         audit,
         timings,
+        agreement: None,
         trajectory,
     })
 }
@@ -613,6 +646,8 @@ pub(crate) fn echo(s: &Resolved) -> ScenarioEcho {
         flavour: s.flavour.name,
         flavour_doc: s.flavour.doc,
         params: OrderedMap(s.params.iter().collect()),
+        model_params: one_sided(info, &s.model_overrides),
+        scene_params: one_sided(info, &s.scene_overrides),
         states: info.states.iter().map(|v| v.name).collect(),
         initial_state: s.initial_state.clone(),
         input: s.input.iter().map(ToString::to_string).collect(),
@@ -627,4 +662,19 @@ pub(crate) fn echo(s: &Resolved) -> ScenarioEcho {
         tolerance_state: s.tolerances.state,
         tolerance_energy: s.tolerances.energy,
     }
+}
+
+/// One-sided overrides under the book's parameter names (each was checked when resolved).
+fn one_sided(info: &analytic::ModelInfo, overrides: &[(String, f64)]) -> OrderedMap {
+    OrderedMap(
+        overrides
+            .iter()
+            .filter_map(|(name, v)| {
+                info.params
+                    .iter()
+                    .find(|p| p.name == name)
+                    .map(|p| (p.name, *v))
+            })
+            .collect(),
+    )
 }

@@ -41,6 +41,14 @@ pub struct Scenario {
     pub flavour: Option<String>,
     /// Parameter overrides, book symbols in ASCII.
     pub params: Vec<(String, f64)>,
+    /// Parameters applied to the model only, on top of `params` (`--model-param`,
+    /// `[model_params]`): "what if my model's rod is 1 % longer than my scene's?".
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub model_params: Vec<(String, f64)>,
+    /// Parameters applied to the second formulation only, on top of `params`
+    /// (`--scene-param`, `[scene_params]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scene_params: Vec<(String, f64)>,
     pub initial_state: Vec<f64>,
     /// One signal per input.
     pub input: Vec<Signal>,
@@ -56,7 +64,14 @@ pub struct Resolved {
     pub system: &'static System,
     pub model: Box<dyn DynModel>,
     pub variant: &'static str,
+    /// The model's parameters (`params` with `model_params` on top).
     pub params: Params,
+    /// The second formulation's parameters (`params` with `scene_params` on top): equal to
+    /// [`Resolved::params`] unless a one-sided parameter was given.
+    pub scene_params: Params,
+    /// The one-sided overrides as given (for the echo).
+    pub model_overrides: Vec<(String, f64)>,
+    pub scene_overrides: Vec<(String, f64)>,
     pub flavour: &'static Flavour,
     pub initial_state: Vec<f64>,
     pub input: Vec<Signal>,
@@ -116,6 +131,24 @@ impl Scenario {
             Some(name) => info.variant(name)?,
         };
         let params = Params::resolve(info, &self.params)?;
+        let one_sided = |field: &'static str, extra: &[(String, f64)]| {
+            let mut p = params.clone();
+            for (k, (name, value)) in extra.iter().enumerate() {
+                if extra[..k].iter().any(|(n, _)| n == name) {
+                    return Err(ScenarioError::field(
+                        field,
+                        name.clone(),
+                        "given twice",
+                    ));
+                }
+                p.set(name, *value).map_err(|e| {
+                    ScenarioError::field(field, format!("{name}={}", Num(*value)), e.to_string())
+                })?;
+            }
+            Ok(p)
+        };
+        let scene_params = one_sided("scene_params", &self.scene_params)?;
+        let params = one_sided("model_params", &self.model_params)?;
         let model = system.model.build(&params, variant)?;
         model.check_state(&self.initial_state)?;
         let flavour = match &self.flavour {
@@ -205,6 +238,9 @@ impl Scenario {
             model,
             variant: info.variants[variant].name,
             params,
+            scene_params,
+            model_overrides: self.model_params.clone(),
+            scene_overrides: self.scene_params.clone(),
             flavour,
             initial_state: self.initial_state.clone(),
             input: self.input.clone(),

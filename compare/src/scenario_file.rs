@@ -51,6 +51,12 @@ struct File {
     input: Option<Spanned<Vec<Signal>>>,
     #[serde(default)]
     params: BTreeMap<Spanned<String>, Spanned<f64>>,
+    /// Parameters for the model only.
+    #[serde(default)]
+    model_params: BTreeMap<Spanned<String>, Spanned<f64>>,
+    /// Parameters for the second formulation only.
+    #[serde(default)]
+    scene_params: BTreeMap<Spanned<String>, Spanned<f64>>,
     engine: Option<Spanned<EngineFile>>,
     tolerances: Option<Spanned<TolerancesFile>>,
     reference: Option<Spanned<ReferenceFile>>,
@@ -144,6 +150,16 @@ pub fn parse(name: &str, text: &str) -> Result<Scenario, FileError> {
         lines.push((format!("parameter {}", k.get_ref()), at(k.span())));
         s.params.push((k.into_inner(), v.into_inner()));
     }
+    s.model_params = Vec::new();
+    for (k, v) in file.model_params {
+        lines.push(("model_params".into(), at(k.span())));
+        s.model_params.push((k.into_inner(), v.into_inner()));
+    }
+    s.scene_params = Vec::new();
+    for (k, v) in file.scene_params {
+        lines.push(("scene_params".into(), at(k.span())));
+        s.scene_params.push((k.into_inner(), v.into_inner()));
+    }
     if let Some(engine) = file.engine {
         let e = engine.into_inner();
         if let Some(v) = e.dt {
@@ -225,6 +241,10 @@ struct FileOut<'a> {
     initial_state: &'a [f64],
     input: &'a [Signal],
     params: BTreeMap<&'a str, f64>,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    model_params: BTreeMap<&'a str, f64>,
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    scene_params: BTreeMap<&'a str, f64>,
     engine: &'a rapier_scenes::EngineSettings,
     tolerances: &'a crate::scenario::Tolerances,
     reference: &'a analytic::Tolerance,
@@ -240,6 +260,8 @@ pub fn to_toml(s: &Scenario) -> String {
         initial_state: &s.initial_state,
         input: &s.input,
         params: s.params.iter().map(|(k, v)| (k.as_str(), *v)).collect(),
+        model_params: s.model_params.iter().map(|(k, v)| (k.as_str(), *v)).collect(),
+        scene_params: s.scene_params.iter().map(|(k, v)| (k.as_str(), *v)).collect(),
         engine: &s.engine,
         tolerances: &s.tolerances,
         reference: &s.reference,

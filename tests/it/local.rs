@@ -3,112 +3,14 @@
 
 use analytic::{Kind, Params, Stepper};
 use compare::SYSTEMS;
-use compare::local::{FINE_LADDER, LocalSpec, local};
+use compare::agreement::facts::{self, Explains, FLOOR_MARGIN};
+use compare::local::{FINE_LADDER, LocalSpec, MODEST_LADDER, local};
 use rapier_scenes::scenes::pendulum::PendulumScene;
 use rapier_scenes::{EngineSettings, Flavour, Joints, SceneError};
 
 /// Below this slope of the field error against dt the field does not tend to `f`.
 /// Measured for the pendulums: 1.00 (every flavour, `xval local <id>`).
 const TENDS_TO_F: f64 = 0.8;
-
-/// Flavours whose field from a freshly built scene does not tend to `f`, and why (measured
-/// with `xval local <id> --flavour F [--warm]`). `warm`: the warm step (after one warm-up
-/// step) does tend to `f`, which the test checks.
-struct Known {
-    system: &'static str,
-    flavour: &'static str,
-    warm: bool,
-    why: &'static str,
-}
-
-const KNOWN: &[Known] = &[
-    Known {
-        system: "integrator",
-        flavour: "velocity-motor",
-        warm: false,
-        why: "the body's velocity lags the motor target by τ = 1 ms: engine state the book's x \
-              does not hold; one step is short by u·τ at every dt (4.6e-4 median at 1/60)",
-    },
-    Known {
-        system: "servo-acceleration",
-        flavour: "sampled",
-        warm: false,
-        why: "the law uses the acceleration measured over the previous step: engine state, and \
-              unstable by design (see the servo study)",
-    },
-    Known {
-        system: "cart-pole-high-gain",
-        flavour: "sampled",
-        warm: false,
-        why: "the previous step's acceleration again (see the high-gain study)",
-    },
-    Known {
-        system: "cart-pole",
-        flavour: "impulse",
-        warm: true,
-        why: "no warm-start impulses in a fresh scene: the first step's joint force is off by \
-              O(1), its error O(dt) (field error 0.15, 0.12, 0.11 at dt/1, /4, /16, cold)",
-    },
-    Known {
-        system: "cart-pole-kinematic",
-        flavour: "kinematic-carriage",
-        warm: true,
-        why: "cold start of the impulse joint, as for the cart-pole",
-    },
-    Known {
-        system: "segway",
-        flavour: "contact",
-        warm: false,
-        why: "Rapier's contacts are springs (30 Hz, ζ = 10): as dt → 0 the step follows the \
-              compliant contact, not rolling without slipping (field error 5.9, 3.6, 2.6)",
-    },
-    Known {
-        system: "omni-robot",
-        flavour: "rail",
-        warm: false,
-        why: "the wheels set the chassis velocity, so each sample's input asks the three \
-              pin-slot rails for a new one, and one PGS pass per substep closes the gap by a \
-              factor ≈ 7 per step whatever dt (field error in θ̇ 1.32, 0.198, 0.029, 0.0042 rad/s \
-              over the first four steps from x = (0, 0, 0.3), u = (10, −5, 3) at dt = 1/960, the \
-              first three within 15 % at every dt from 1/60 to 1/3840; 1.4e-2 at the first step \
-              with 16 passes): median field error 1.28 cold, 0.189 to 0.194 warm, at every dt \
-              from 1/60 to 1/3840 (`xval local omni-robot --flavour rail [--warm] --dt \
-              …`). Engine state; the slalom still converges at first order (`xval run omni-robot \
-              --flavour rail --dt …`: 2.8e-2, 7.1e-3, 1.8e-3 at dt = 1/240, 1/960, 1/3840)",
-    },
-    Known {
-        system: "omni-tank",
-        flavour: "rail",
-        warm: false,
-        why: "the omni robot's rails under the loop: each sample's turn rate u1 asks them for a \
-              new chassis velocity (median field error 4.3e-2 to 4.4e-2 cold at every dt from \
-              1/60 to 1/3840, 6.5e-3 to 6.6e-3 warm from 1/240 to 1/3840, `xval local \
-              omni-tank --flavour rail [--warm] --dt …`); the loop's error still falls at first \
-              order \
-              (`xval run omni-tank --flavour rail`: 6.0e-2, 1.5e-2, 3.8e-3 at dt = 1/240, \
-              1/960, 1/3840)",
-    },
-    Known {
-        system: "car",
-        flavour: "rail",
-        warm: true,
-        why: "the front wheel ends each step faster than its rail by a·dt m/s (the rail \
-              joint's correction within the step; from x = (0, 0, 0.3, 3, 0.2), u = (0.5, 0.3): \
-              a = 6.6e-3, 8.0e-3, 8.3e-3 m/s² at dt = 1/240, 1/960, 1/3840 with 4 substeps, \
-              3.0e-2 with 2, 2.0e-3 with 16), which the drive's setpoint does not carry into the next step: a fresh \
-              scene's first step differs from a continued one by that (`xval local car \
-              --flavour rail [--warm] --dt 1/60,1/240,1/960,1/3840`: median field error 2.0e-2, \
-              1.6e-2, 1.7e-2, 1.7e-2 cold; warm 1.0e-2, 4.7e-3, 7.9e-4, 2.1e-4)",
-    },
-    Known {
-        system: "car-trailer",
-        flavour: "rail",
-        warm: true,
-        why: "the car's front rail, as for the car (`xval local car-trailer --flavour rail \
-              [--warm] --dt 1/60,1/240,1/960,1/3840`: median field error 1.9e-2, 1.6e-2, \
-              1.6e-2, 1.6e-2 cold; warm 9.2e-3, 4.4e-3, 7.2e-4, 1.9e-4)",
-    },
-];
 
 /// The vehicles of exercises 1.9–1.13, checked down to dt/64 as well: the sailboat's field
 /// stopped falling below dt/16 (its rig's mass on top of the book's `m`, see
@@ -123,8 +25,9 @@ const VEHICLES: &[&str] = &[
 ];
 
 /// Every flavour of `systems` on the step ladder `ladder` (multiples of the scenario's dt;
-/// `None`: the modest one): tends to f, or is [`KNOWN`] not to (and then tends to f warm if
-/// it says so). The failures, one line each.
+/// `None`: the modest one): tends to f, or a fact (`compare::agreement::facts`) says it does
+/// not — and then, on the modest ladder, its floor is still that size within `FLOOR_MARGIN`,
+/// and a cold-start fact's warm step tends to f. The failures, one line each.
 fn fields_that_do_not_tend_to_f(
     systems: impl Fn(&str) -> bool,
     ladder: Option<&[f64]>,
@@ -141,9 +44,7 @@ fn fields_that_do_not_tend_to_f(
         }
         let report = local(&resolved, &spec).unwrap();
         for f in &report.flavours {
-            let known = KNOWN
-                .iter()
-                .find(|k| k.system == system.id() && k.flavour == f.flavour);
+            let known = facts::find(system.id(), f.flavour);
             match known {
                 None if !f.tends_to_f => {
                     failures.push(format!("{} / {}: {}", system.id(), f.flavour, f.finding))
@@ -152,11 +53,24 @@ fn fields_that_do_not_tend_to_f(
                 Some(k) => {
                     if f.tends_to_f {
                         failures.push(format!(
-                            "{} / {} now tends to f: drop it from KNOWN ({})",
+                            "{} / {} now tends to f: drop it from the facts ({})",
                             k.system, k.flavour, k.why
                         ));
                     }
-                    if k.warm {
+                    let finest = f.steps.last().and_then(|s| s.field.as_ref()).map(|d| d.median);
+                    let modest = spec.dts.len() == MODEST_LADDER.len();
+                    if modest
+                        && !finest.is_some_and(|m| {
+                            m <= k.floor * FLOOR_MARGIN && m >= k.floor / FLOOR_MARGIN
+                        })
+                    {
+                        failures.push(format!(
+                            "{} / {}: the floor is {finest:?}, the fact says {:.3e} (±{FLOOR_MARGIN}×): \
+                             measure it again ({})",
+                            k.system, k.flavour, k.floor, k.why
+                        ));
+                    }
+                    if k.explains == Explains::ColdStart {
                         let spec = LocalSpec {
                             warm: true,
                             flavours: vec![system.flavour(f.flavour).unwrap()],

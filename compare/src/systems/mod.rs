@@ -27,6 +27,8 @@ pub fn scenario(
         variant: None,
         flavour: None,
         params: Vec::new(),
+        model_params: Vec::new(),
+        scene_params: Vec::new(),
         initial_state: initial_state.to_vec(),
         input,
         horizon,

@@ -37,7 +37,7 @@ pub enum Side {
 pub fn stepper(r: &Resolved, side: Side) -> Result<Box<dyn Stepper>, ScenarioError> {
     Ok(match side {
         Side::Reference => r.model.reference(r.engine.dt, r.reference),
-        Side::Flavour(name) => (r.system.flavour(name)?.build)(&r.params, &r.engine)?,
+        Side::Flavour(name) => (r.system.flavour(name)?.build)(&r.scene_params, &r.engine)?,
         Side::Integrator(method) => r.model.integrator(method, r.engine.dt, 1),
     })
 }

@@ -1,0 +1,167 @@
+//! The named reasons a flavour's one-step field may stop falling with `dt` (or never fall):
+//! engine state the book's state vector does not hold, measured once and kept here so that the
+//! agreement verdict ([`crate::agreement::assess`]) and the test that keeps each fact true
+//! (`tests/it/local.rs`) read the same table.
+//!
+//! Each fact's `floor` is the median field error `max_i |(x₁ − x₀)/dt − f(x₀, u)|` at the finest
+//! rung of the modest ladder (`dt/16`) over the modest box samples, cold (`xval local <id>
+//! --flavour F --json`, seed [`crate::local::DEFAULT_SEED`]); the test checks it stays within
+//! [`FLOOR_MARGIN`] of that, so a fact that went stale (the floor vanished or moved) fails.
+
+/// What a fact says about the verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Explains {
+    /// A fresh scene's first step is off (no warm-start impulses); the warm step (after one
+    /// warm-up step) tends to `f`, and the verdict measures that one.
+    ColdStart,
+    /// Engine state the book's state does not hold: the field floor is explained, and the
+    /// verdict rests on the trajectory ladder.
+    EngineState,
+    /// The flavour is another system by design (a sampled-data law): its floor is a real
+    /// disagreement with the continuous model, and the verdict says so with this reason.
+    Differs,
+}
+
+/// One documented floor.
+#[derive(Debug, Clone, Copy)]
+pub struct Fact {
+    pub system: &'static str,
+    pub flavour: &'static str,
+    pub explains: Explains,
+    /// Median field error (max over components) at `dt/16`, cold, over the modest box samples.
+    pub floor: f64,
+    /// The reason explains a floor of the trajectory error too (an engine state that lags the
+    /// model by a fixed time).
+    pub trajectory: bool,
+    pub why: &'static str,
+}
+
+/// A fact's floor holds while the measured one is within this factor of it: the samples are
+/// seeded, so the value moves only when the engine or the scene changes; 25 % leaves room for
+/// an engine update that does not change the reason.
+pub const FLOOR_MARGIN: f64 = 1.25;
+
+/// The fact for one system and flavour, if any.
+pub fn find(system: &str, flavour: &str) -> Option<&'static Fact> {
+    FACTS
+        .iter()
+        .find(|f| f.system == system && f.flavour == flavour)
+}
+
+/// Every documented floor (measured with `xval local <id> --flavour F [--warm]`).
+pub const FACTS: &[Fact] = &[
+    Fact {
+        system: "integrator",
+        flavour: "velocity-motor",
+        explains: Explains::EngineState,
+        floor: 2.690e-1,
+        trajectory: true,
+        why: "the body's velocity lags the motor target by τ = 1 ms: engine state the book's x \
+              does not hold; one step is short by u·τ at every dt, so the field error grows as \
+              u·τ/dt (2.8e-2, 1.1e-1, 2.7e-1 median at dt, dt/4, dt/16 from 1/60), and the trajectory \
+              trails the model's by u·τ at every dt (7.1e-4, 7.3e-4, 7.3e-4 m over the first \
+              0.27 s at dt = 1/60, 1/120, 1/240: `xval run integrator --flavour velocity-motor \
+              --json`, `agreement.trajectory`)",
+    },
+    Fact {
+        system: "servo-acceleration",
+        flavour: "sampled",
+        explains: Explains::Differs,
+        floor: 9.069,
+        trajectory: false,
+        why: "the law uses the acceleration measured over the previous step: engine state, and \
+              unstable by design (see the servo study); a sampled-data law, not the book's \
+              continuous one (field error 8.7, 9.0, 9.1 at dt, dt/4, dt/16)",
+    },
+    Fact {
+        system: "cart-pole-high-gain",
+        flavour: "sampled",
+        explains: Explains::Differs,
+        floor: 1.880e3,
+        trajectory: false,
+        why: "the previous step's acceleration again (see the high-gain study): a sampled-data \
+              law, not the book's solved loop (field error 1.88e3 at every dt)",
+    },
+    Fact {
+        system: "cart-pole",
+        flavour: "impulse",
+        explains: Explains::ColdStart,
+        floor: 1.129e-1,
+        trajectory: false,
+        why: "no warm-start impulses in a fresh scene: the first step's joint force is off by \
+              O(1), its error O(dt) (field error 0.15, 0.12, 0.11 at dt/1, /4, /16, cold)",
+    },
+    Fact {
+        system: "cart-pole-kinematic",
+        flavour: "kinematic-carriage",
+        explains: Explains::ColdStart,
+        floor: 2.417,
+        trajectory: false,
+        why: "cold start of the impulse joint, as for the cart-pole (field error 2.36, 2.41, \
+              2.42 cold)",
+    },
+    Fact {
+        system: "segway",
+        flavour: "contact",
+        explains: Explains::EngineState,
+        floor: 5.267,
+        trajectory: false,
+        why: "Rapier's contacts are springs (30 Hz, ζ = 10): as dt → 0 the step follows the \
+              compliant contact, not rolling without slipping (field error 3.4, 3.6, 5.3 at \
+              dt, dt/4, dt/16)",
+    },
+    Fact {
+        system: "omni-robot",
+        flavour: "rail",
+        explains: Explains::EngineState,
+        floor: 1.282,
+        trajectory: false,
+        why: "the wheels set the chassis velocity, so each sample's input asks the three \
+              pin-slot rails for a new one, and one PGS pass per substep closes the gap by a \
+              factor ≈ 7 per step whatever dt (field error in θ̇ 1.32, 0.198, 0.029, 0.0042 rad/s \
+              over the first four steps from x = (0, 0, 0.3), u = (10, −5, 3) at dt = 1/960, the \
+              first three within 15 % at every dt from 1/60 to 1/3840; 1.4e-2 at the first step \
+              with 16 passes): median field error 1.28 cold, 0.189 to 0.194 warm, at every dt \
+              from 1/60 to 1/3840 (`xval local omni-robot --flavour rail [--warm] --dt \
+              …`). Engine state; the slalom still converges at first order (`xval run omni-robot \
+              --flavour rail --dt …`: 2.8e-2, 7.1e-3, 1.8e-3 at dt = 1/240, 1/960, 1/3840)",
+    },
+    Fact {
+        system: "omni-tank",
+        flavour: "rail",
+        explains: Explains::EngineState,
+        floor: 4.365e-2,
+        trajectory: false,
+        why: "the omni robot's rails under the loop: each sample's turn rate u1 asks them for a \
+              new chassis velocity (median field error 4.3e-2 to 4.4e-2 cold at every dt from \
+              1/60 to 1/3840, 6.5e-3 to 6.6e-3 warm from 1/240 to 1/3840, `xval local \
+              omni-tank --flavour rail [--warm] --dt …`); the loop's error still falls at first \
+              order (`xval run omni-tank --flavour rail`: 6.0e-2, 1.5e-2, 3.8e-3 at dt = 1/240, \
+              1/960, 1/3840)",
+    },
+    Fact {
+        system: "car",
+        flavour: "rail",
+        explains: Explains::ColdStart,
+        floor: 1.716e-2,
+        trajectory: false,
+        why: "the front wheel ends each step faster than its rail by a·dt m/s (the rail \
+              joint's correction within the step; from x = (0, 0, 0.3, 3, 0.2), u = (0.5, 0.3): \
+              a = 6.6e-3, 8.0e-3, 8.3e-3 m/s² at dt = 1/240, 1/960, 1/3840 with 4 substeps, \
+              3.0e-2 with 2, 2.0e-3 with 16), which the drive's setpoint does not carry into \
+              the next step: a fresh scene's first step differs from a continued one by that \
+              (`xval local car --flavour rail [--warm] --dt 1/60,1/240,1/960,1/3840`: median \
+              field error 2.0e-2, 1.6e-2, 1.7e-2, 1.7e-2 cold; warm 1.0e-2, 4.7e-3, 7.9e-4, \
+              2.1e-4)",
+    },
+    Fact {
+        system: "car-trailer",
+        flavour: "rail",
+        explains: Explains::ColdStart,
+        floor: 1.636e-2,
+        trajectory: false,
+        why: "the car's front rail, as for the car (`xval local car-trailer --flavour rail \
+              [--warm] --dt 1/60,1/240,1/960,1/3840`: median field error 1.9e-2, 1.6e-2, \
+              1.6e-2, 1.6e-2 cold; warm 9.2e-3, 4.4e-3, 7.2e-4, 1.9e-4)",
+    },
+];
