@@ -20,6 +20,7 @@
 //! costs).
 
 pub mod accuracy;
+pub mod agreement;
 pub mod audit;
 pub mod baseline;
 pub mod bench;
