@@ -31,14 +31,93 @@ pub fn parse_vector(flag: &str, text: &str) -> Result<Vec<f64>, Usage> {
         .enumerate()
         .map(|(i, item)| {
             let item = item.trim();
-            item.parse::<f64>().map_err(|_| {
+            let value = item.parse::<f64>().map_err(|_| {
                 Usage(format!(
                     "{flag}: entry {} is '{item}', which is not a number",
                     i + 1
                 ))
-            })
+            })?;
+            exact(&format!("{flag}: entry {}", i + 1), item, value)
         })
         .collect()
+}
+
+/// `value` parsed from `text`, refused when `text` is a whole number that an f64 cannot hold
+/// exactly (`9007199254740993` would become 2⁵³): a model that counts (Fibonacci's rabbits,
+/// exercise 1.18) would silently compute with another number.
+fn exact(what: &str, text: &str, value: f64) -> Result<f64, Usage> {
+    let digits = text.strip_prefix(['-', '+']).unwrap_or(text);
+    if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
+        return Ok(value);
+    }
+    // Whole numbers up to 2⁵³ are exact; beyond, the decimal text and the f64 differ.
+    let typed = digits.trim_start_matches('0');
+    let held = format!("{:.0}", value.abs());
+    if typed == held || (typed.is_empty() && value == 0.0) {
+        Ok(value)
+    } else {
+        Err(Usage(format!(
+            "{what} is {}, which an f64 cannot hold exactly (it would be {}); whole numbers are \
+             exact up to 2^53 = 9007199254740992",
+            shorten(text),
+            analytic::Num(value)
+        )))
+    }
+}
+
+/// The longest echo of a user's text in a message, in characters: longer ones are cut.
+const ECHO: usize = 80;
+
+/// `text` as an error message echoes it: cut after [`ECHO`] characters, saying how long it was.
+pub fn shorten(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= ECHO {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(ECHO).collect();
+        format!("{head}… ({n} characters)")
+    }
+}
+
+/// An error message with every over-long word of it (an echoed name, value or path, longer
+/// than 1.5 × [`ECHO`] characters) cut by [`shorten`]: a 100 000-character name is not echoed
+/// whole.
+pub fn shorten_words(message: &str) -> String {
+    if message.chars().count() <= ECHO * 3 / 2 {
+        return message.to_string();
+    }
+    message
+        .split(' ')
+        .map(|w| {
+            if w.chars().count() > ECHO * 3 / 2 {
+                shorten(w)
+            } else {
+                w.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The most worker threads `RAYON_NUM_THREADS` may ask for, per available core.
+pub const THREADS_PER_CORE: usize = 4;
+
+/// Checks `RAYON_NUM_THREADS` (when set): a whole number from 1 to [`THREADS_PER_CORE`] × the
+/// available cores. Rayon itself ignores `abc` and `-1` silently and spawns 100 000 threads
+/// when asked.
+pub fn check_threads(value: Option<&str>, cores: usize) -> Result<(), Usage> {
+    let Some(text) = value else {
+        return Ok(());
+    };
+    let cap = THREADS_PER_CORE * cores.max(1);
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=cap).contains(&n) => Ok(()),
+        _ => Err(Usage(format!(
+            "RAYON_NUM_THREADS = '{}': must be a whole number from 1 to {cap} \
+             ({THREADS_PER_CORE} × the {cores} available cores)",
+            shorten(text)
+        ))),
+    }
 }
 
 /// Parses repeated `--param NAME=VALUE`.
@@ -48,13 +127,18 @@ pub fn parse_params(items: &[String]) -> Result<Vec<(String, f64)>, Usage> {
         .map(|item| {
             let (name, value) = item
                 .split_once('=')
-                .ok_or_else(|| Usage(format!("--param '{item}': expected NAME=VALUE")))?;
-            let value = value.trim().parse::<f64>().map_err(|_| {
+                .ok_or_else(|| {
+                    Usage(format!("--param '{}': expected NAME=VALUE", shorten(item)))
+                })?;
+            let text = value.trim();
+            let value = text.parse::<f64>().map_err(|_| {
                 Usage(format!(
-                    "--param {name}: '{}' is not a number",
-                    value.trim()
+                    "--param {}: '{}' is not a number",
+                    shorten(name),
+                    shorten(text)
                 ))
             })?;
+            let value = exact(&format!("--param {}", shorten(name)), text, value)?;
             Ok((name.trim().to_string(), value))
         })
         .collect()
@@ -153,6 +237,15 @@ pub fn scenario(args: &RunArgs) -> Result<Scenario, Usage> {
         s.set_joints(joints)?;
     }
     if let Some(f) = &args.flavour {
+        if let (Some(j), Some(chosen)) = (&args.joints, &s.flavour)
+            && chosen != f
+        {
+            return Err(Usage(format!(
+                "--joints {j} and --flavour {}: they conflict (--joints {j} is flavour \
+                 {chosen}); give one",
+                shorten(f)
+            )));
+        }
         s.flavour = Some(f.clone());
     }
     if let Some(tol) = args.tol {

@@ -14,7 +14,8 @@ pub fn parse() -> Cli {
         | ErrorKind::DisplayVersion
         | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
         _ => {
-            eprintln!("error: {}", one_line(&e.render().to_string()));
+            let message = one_line(&e.render().to_string());
+            eprintln!("error: {}", crate::config::shorten_words(&message));
             std::process::exit(2)
         }
     })
@@ -351,9 +352,10 @@ pub struct BaselineArgs {
     /// Measure and write the baselines, printing what changed (the one way to refresh them).
     #[arg(long)]
     pub update: bool,
-    /// Directory of the baseline files.
-    #[arg(long, value_name = "DIR", default_value = compare::baseline::DEFAULT_DIR)]
-    pub dir: PathBuf,
+    /// Directory of the baseline files (default: `tests/baselines` of the workspace that holds
+    /// the current directory, else of the workspace xval was built from).
+    #[arg(long, visible_alias = "baselines", value_name = "DIR")]
+    pub dir: Option<PathBuf>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -387,6 +389,9 @@ pub struct ReportArgs {
     /// Print the report as JSON instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// Leave the wall-clock figures out: no `timings.json` (`--json` never holds them).
+    #[arg(long)]
+    pub no_timings: bool,
 }
 
 #[derive(Debug, Args)]

@@ -1,7 +1,7 @@
 //! Ctrl-C during `xval report`. While the report computes, nothing has been written (every
 //! file is written at the end), so it stops at once and says which pieces of work had
 //! finished; once it writes, it finishes the files first — each written to a temporary name
-//! and renamed ([`compare::report::write_atomically`]) — then stops. Either way no
+//! and renamed ([`compare::files::write_atomically`]) — then stops. Either way no
 //! half-written file is left, and the exit code is 130 (128 + SIGINT), as a shell expects.
 
 use std::path::PathBuf;

@@ -28,7 +28,9 @@ use crate::flags::{
 
 fn main() -> ExitCode {
     let cli = flags::parse();
-    let outcome = match cli.command {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    let threads = std::env::var("RAYON_NUM_THREADS").ok();
+    let outcome = config::check_threads(threads.as_deref(), cores).and_then(|()| match cli.command {
         Command::List { json } => list(json),
         Command::Eval(args) => eval(&args),
         Command::Run(args) => run(&args),
@@ -40,11 +42,11 @@ fn main() -> ExitCode {
         Command::Baseline(args) => baseline(&args),
         Command::Bench(args) => bench(&args),
         Command::Merge(args) => merge(&args),
-    };
+    });
     match outcome {
         Ok(code) => code,
         Err(Usage(message)) => {
-            eprintln!("error: {message}");
+            eprintln!("error: {}", config::shorten_words(&message));
             ExitCode::from(2)
         }
     }
@@ -113,6 +115,7 @@ fn list(as_json: bool) -> Result<ExitCode, Usage> {
                     "parameters": info.params.iter().map(|p| json!({
                         "name": p.name, "symbol": p.symbol, "unit": p.unit,
                         "default": p.default, "doc": p.doc,
+                        "range": [p.range().0, p.range().1],
                     })).collect::<Vec<_>>(),
                     "default_state": scenario.initial_state,
                     "variants": info.variants.iter().map(|v| v.name).collect::<Vec<_>>(),
@@ -146,6 +149,11 @@ fn list(as_json: bool) -> Result<ExitCode, Usage> {
     say(&table(
         &["id", "ex.", "state", "input", "parameters", "flavours"],
         &rows,
+    ));
+    say(&format!(
+        "\nparameters: each within 10^±{} × its default in magnitude (×1 for a default of 0; 0 \
+         where the domain admits it); `xval list --json` gives each one's range\n",
+        analytic::PARAM_SPAN.log10()
     ));
     Ok(ExitCode::SUCCESS)
 }
@@ -221,14 +229,52 @@ fn variant_index(args: &EvalArgs, info: &ModelInfo) -> Result<usize, Usage> {
 fn run(args: &RunArgs) -> Result<ExitCode, Usage> {
     let scenario = config::scenario(args)?;
     let resolved = scenario.resolve()?;
+    // A horizon that is not a whole number of steps would silently become another one.
+    if (resolved.horizon - scenario.horizon).abs() > 1e-9 * scenario.horizon {
+        return Err(Usage(format!(
+            "--t-end {} is not a whole number of steps of --dt {} s ({:.3} steps): give a \
+             multiple of dt, e.g. {} s ({})",
+            analytic::Num(scenario.horizon),
+            analytic::Num(resolved.engine.dt),
+            scenario.horizon / resolved.engine.dt,
+            analytic::Num(resolved.horizon),
+            count(resolved.ticks, "step")
+        )));
+    }
+    let mut inputs = Vec::new();
+    if let Some(path) = &args.scenario.scenario_file {
+        inputs.push(("--scenario", path.as_path()));
+    }
+    let mut outputs = Vec::new();
     if let Some(path) = &args.save_scenario {
-        report::write_atomically(path, &compare::scenario_file::to_toml(&scenario))
+        outputs.push(("--save-scenario", path.as_path()));
+    }
+    if let Some(path) = &args.csv {
+        outputs.push(("--csv", path.as_path()));
+    }
+    compare::files::distinct(&inputs, &outputs).map_err(Usage)?;
+    if let Some(path) = &args.save_scenario {
+        // Saving a scenario runs nothing: the outputs of a run cannot come with it.
+        let run_output = [
+            (args.csv.is_some(), "--csv"),
+            (args.output.json, "--json"),
+            (args.check, "--check"),
+        ];
+        if let Some((_, flag)) = run_output.iter().find(|(given, _)| *given) {
+            return Err(Usage(format!(
+                "--save-scenario {} with {flag}: saving a scenario runs nothing, so {flag} \
+                 would be skipped; save first, then `xval run --scenario {} {flag} …`",
+                path.display(),
+                path.display()
+            )));
+        }
+        compare::files::write_atomically(path, &compare::scenario_file::to_toml(&scenario))
             .map_err(|e| Usage(format!("--save-scenario: {e}")))?;
         say(&format!("wrote {}\n", path.display()));
         return Ok(ExitCode::SUCCESS);
     }
     if let Some(path) = &args.csv {
-        report::prepare_dir(parent_dir(path)).map_err(|e| Usage(format!("--csv: {e}")))?;
+        compare::files::check_output(path).map_err(|e| Usage(format!("--csv: {e}")))?;
     }
     let options = RunOptions {
         // Every tick when the trajectories are asked for as CSV.
@@ -241,7 +287,8 @@ fn run(args: &RunArgs) -> Result<ExitCode, Usage> {
     let mut result = compare::run(&resolved, options)?;
     if let (Some(path), Some(tr)) = (&args.csv, result.trajectory.take()) {
         let csv = report::trajectory_csv(&result.scenario.states, &tr);
-        report::write_atomically(path, &csv).map_err(|e| Usage(format!("--csv: {e}")))?;
+        compare::files::write_atomically(path, &csv)
+            .map_err(|e| Usage(format!("--csv: {e}")))?;
     }
     emit(&result, &args.output, || human_run(&result));
     let passed = result.verdict == Verdict::Pass;
@@ -252,11 +299,12 @@ fn run(args: &RunArgs) -> Result<ExitCode, Usage> {
     })
 }
 
-/// The directory a file `path` goes into (`.` for a bare file name).
-fn parent_dir(path: &Path) -> &Path {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
+/// `n` and the noun, plural unless `n` is 1 (`1 step`, `2 steps`).
+fn count(n: u64, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
     }
 }
 
@@ -264,7 +312,7 @@ fn human_run(r: &RunReport) -> String {
     let s = &r.scenario;
     let mut out = format!(
         "{} (exercise {}), flavour {} — {}\n\
-         dt = {} s, {} substeps, {} stabilisation iterations, horizon {} s ({} steps)\n\
+         dt = {} s, {} substeps, {} stabilisation iterations, horizon {} s ({})\n\
          initial state ({}) = {:?}; input {}\n\n",
         r.system,
         r.exercise,
@@ -274,7 +322,7 @@ fn human_run(r: &RunReport) -> String {
         s.substeps,
         s.stabilization_iterations,
         Num(s.horizon),
-        s.ticks,
+        count(s.ticks, "step"),
         s.states.join(", "),
         s.initial_state,
         input_words(&s.input),
@@ -399,14 +447,14 @@ fn report(args: &ReportArgs) -> Result<ExitCode, Usage> {
         None => None,
     };
     let plan = report::plan(scenarios)?;
-    let out_error = |e: report::WriteError| Usage(format!("--out: {e}"));
-    report::prepare_dir(&args.out).map_err(out_error)?;
+    let out_error = |e: compare::files::WriteError| Usage(format!("--out: {e}"));
+    compare::files::prepare_dir(&args.out).map_err(out_error)?;
     let bar = Arc::new(progress::Bar::new("report", args.quiet));
     let watch = interrupt::Watch::install(Arc::clone(&bar), args.out.clone())?;
     let built = report::build(&plan, options, bar.as_ref())?;
     bar.finish();
     let written = watch
-        .writing(|| report::write(&built, &args.out, options.csv))
+        .writing(|| report::write(&built, &args.out, options.csv, !args.no_timings))
         .map_err(out_error)?;
     if args.json {
         print_json(&report::json(&built));
@@ -543,20 +591,22 @@ fn tune(args: &TuneArgs) -> Result<ExitCode, Usage> {
 fn baseline(args: &BaselineArgs) -> Result<ExitCode, Usage> {
     use compare::baseline;
     let only = args.system.as_deref();
+    let dir = baselines_dir(args.dir.as_deref())?;
     if args.update {
-        let updates = baseline::update(&args.dir, only)?;
+        let updates = baseline::update(&dir, only)?;
         if args.json {
-            print_json(&json!({ "dir": args.dir, "updates": updates }));
+            print_json(&json!({ "dir": dir, "updates": updates }));
         } else {
             say(&baseline::update_table(&updates));
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let checks = baseline::check(&args.dir, only)?;
+    let checks = baseline::check(&dir, only)?;
     let ok = checks.iter().all(baseline::FileCheck::ok);
     if args.json {
-        print_json(&json!({ "dir": args.dir, "ok": ok, "files": checks }));
+        print_json(&json!({ "dir": dir, "ok": ok, "files": checks }));
     } else {
+        say(&format!("baselines in {}\n", dir.display()));
         say(&baseline::check_table(&checks));
     }
     Ok(if ok {
@@ -564,6 +614,36 @@ fn baseline(args: &BaselineArgs) -> Result<ExitCode, Usage> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The baselines' directory: `--baselines DIR` as given, else `tests/baselines` of the nearest
+/// workspace holding the current directory (a directory with `Cargo.toml` and
+/// `tests/baselines`), else of the workspace this binary was built from. The error says where
+/// it looked.
+fn baselines_dir(given: Option<&Path>) -> Result<std::path::PathBuf, Usage> {
+    if let Some(dir) = given {
+        return Ok(dir.to_path_buf());
+    }
+    let mut looked = Vec::new();
+    let cwd = std::env::current_dir().unwrap_or_else(|_| ".".into());
+    let built_from = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for root in cwd.ancestors().chain([built_from]) {
+        let dir = root.join(compare::baseline::DEFAULT_DIR);
+        if root.join("Cargo.toml").is_file() && dir.is_dir() {
+            return Ok(dir);
+        }
+        if root == cwd || root == built_from {
+            looked.push(dir.display().to_string());
+        }
+    }
+    Err(Usage(format!(
+        "--baselines: no {} found in a workspace above {} nor in {}; give --baselines DIR \
+         (looked in {})",
+        compare::baseline::DEFAULT_DIR,
+        cwd.display(),
+        built_from.display(),
+        looked.join(", ")
+    )))
 }
 
 fn bench(args: &BenchArgs) -> Result<ExitCode, Usage> {

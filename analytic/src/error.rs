@@ -10,9 +10,14 @@ use crate::num::Num;
 /// front end can print the error as it stands.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ModelError {
-    /// No registered model has this id.
-    #[error("unknown system '{id}' (known: {known})")]
-    UnknownSystem { id: String, known: String },
+    /// No registered model has this id; `suggestion` is ` — did you mean 'ID'?` for a known
+    /// id that differs only in case or by at most two letters, else empty.
+    #[error("unknown system '{id}'{suggestion} (known: {known})")]
+    UnknownSystem {
+        id: String,
+        suggestion: String,
+        known: String,
+    },
     /// The model has no parameter with this name.
     #[error("unknown parameter '{name}' for {system} (parameters: {allowed})")]
     UnknownParam {
@@ -52,6 +57,56 @@ pub enum ModelError {
         name: String,
         allowed: String,
     },
+}
+
+impl ModelError {
+    /// An unknown system id among the `known` ones, with a "did you mean" for the closest.
+    pub fn unknown_system<'a>(id: &str, known: impl Iterator<Item = &'a str> + Clone) -> Self {
+        let suggestion = closest(id, known.clone())
+            .map_or_else(String::new, |k| format!(" — did you mean '{k}'?"));
+        ModelError::UnknownSystem {
+            id: id.to_string(),
+            suggestion,
+            known: known.collect::<Vec<_>>().join(", "),
+        }
+    }
+}
+
+/// The name among `known` that `typed` most likely meant: equal ignoring case, else the
+/// nearest within two edits (Levenshtein), else none.
+pub fn closest<'a>(typed: &str, known: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    let lower = typed.to_lowercase();
+    // Names longer than any id are not typos of one (and would cost time).
+    if lower.chars().count() > 64 {
+        return None;
+    }
+    known
+        .map(|k| {
+            let d = if k.to_lowercase() == lower {
+                0
+            } else {
+                edit_distance(&lower, &k.to_lowercase())
+            };
+            (d, k)
+        })
+        .filter(|(d, _)| *d <= 2)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, k)| k)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1).min(row[j] + 1).min(diagonal + usize::from(ca != *cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
 }
 
 /// Why a stepper could not advance.

@@ -41,7 +41,7 @@ pub use evaluate::{Evaluation, evaluate};
 pub use integrate::{FixedStep, Method};
 pub use model::{
     Domain, DynModel, Erased, Kind, Model, ModelInfo, ModelSpec, ParamSpec, PlanarPath,
-    SamplingBox, StateDomain, Var, VariantSpec,
+    PARAM_SPAN, SamplingBox, StateDomain, Var, VariantSpec,
 };
 pub use num::Num;
 pub use params::Params;

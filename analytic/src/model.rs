@@ -9,6 +9,7 @@ use nalgebra::SVector;
 
 use crate::error::ModelError;
 use crate::integrate::{FixedStep, Method};
+use crate::num::Num;
 use crate::params::Params;
 use crate::reference::{Reference, Tolerance};
 use crate::stepper::Stepper;
@@ -85,6 +86,48 @@ pub struct ParamSpec {
     pub domain: Domain,
     /// What it is and where the default comes from.
     pub doc: &'static str,
+}
+
+/// How far a parameter may lie from its default, as a factor either way: 10¹². Wide enough for
+/// the scenarios built to blow up (`tests/blow-ups`, a mass of 10⁻¹² × its default), narrow
+/// enough to refuse a subnormal mass (`m = 1e-320` froze the engine for 60 s) or a length of
+/// 10²⁰⁰ (NaN).
+pub const PARAM_SPAN: f64 = 1e12;
+
+impl ParamSpec {
+    /// The magnitudes a value may take, `(lo, hi)`: within [`PARAM_SPAN`] of the default either
+    /// way (of 1 when the default is 0); zero where the domain admits it is always allowed, and
+    /// −∞ in a max-plus matrix.
+    pub fn range(&self) -> (f64, f64) {
+        let scale = if self.default == 0.0 || !self.default.is_finite() {
+            1.0
+        } else {
+            self.default.abs()
+        };
+        (scale / PARAM_SPAN, scale * PARAM_SPAN)
+    }
+
+    /// `Ok` when the magnitude of a finite, in-domain `value` is within [`ParamSpec::range`].
+    pub fn check_range(&self, value: f64) -> Result<(), String> {
+        let (lo, hi) = self.range();
+        let m = value.abs();
+        if value == 0.0 || !value.is_finite() || (lo..=hi).contains(&m) {
+            return Ok(());
+        }
+        let sign = match self.domain {
+            Domain::Positive | Domain::NonNegative => "",
+            Domain::Any | Domain::MaxPlus => "±",
+        };
+        Err(format!(
+            "outside the physical range {sign}{lo:e} … {sign}{hi:e} (10^±12 × the default {}{})",
+            Num(self.default),
+            if self.unit.is_empty() || self.unit == "1" {
+                String::new()
+            } else {
+                format!(" {}", self.unit)
+            }
+        ))
+    }
 }
 
 /// An alternative way of computing `f`: the formula as printed, an independent derivation.

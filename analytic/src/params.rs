@@ -60,6 +60,8 @@ impl Params {
             });
         }
         spec.domain.check(value).map_err(out_of_domain)?;
+        spec.check_range(value)
+            .map_err(|allowed| out_of_domain(&allowed))?;
         self.values[index] = value;
         Ok(())
     }

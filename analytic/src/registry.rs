@@ -1,7 +1,7 @@
 //! Every model of the chapter, by id.
 
 use crate::error::ModelError;
-use crate::model::{ModelSpec, names};
+use crate::model::ModelSpec;
 use crate::systems::{
     bus_network, car, car_trailer, cart_pole, cart_pole_high_gain, cart_pole_kinematic, dc_motor,
     fibonacci, integrator, mass_spring, omni_robot, omni_tank, pneumatic_cylinder, rlc, sailboat,
@@ -44,10 +44,7 @@ pub fn find(id: &str) -> Result<&'static ModelSpec, ModelError> {
         .iter()
         .copied()
         .find(|s| s.info.id == id)
-        .ok_or_else(|| ModelError::UnknownSystem {
-            id: id.to_string(),
-            known: names(MODELS.iter().map(|s| s.info.id)),
-        })
+        .ok_or_else(|| ModelError::unknown_system(id, MODELS.iter().map(|s| s.info.id)))
 }
 
 #[cfg(test)]

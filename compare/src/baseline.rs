@@ -564,7 +564,7 @@ pub fn update(dir: &Path, only: Option<&str>) -> Result<Vec<FileUpdate>, Baselin
                 out.push(diff(old.as_ref(), &now));
                 let mut text = serde_json::to_string_pretty(&now).expect("a baseline serialises");
                 text.push('\n');
-                crate::report::write_atomically(&path, &text).map_err(|e| BaselineError::Io {
+                crate::files::write_atomically(&path, &text).map_err(|e| BaselineError::Io {
                     path: e.path,
                     source: e.source,
                 })?;

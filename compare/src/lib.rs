@@ -23,6 +23,7 @@ pub mod audit;
 pub mod baseline;
 pub mod bench;
 pub mod error;
+pub mod files;
 pub mod front;
 pub mod html;
 pub mod local;

@@ -287,14 +287,7 @@ pub fn find(id: &str) -> Result<&'static System, ModelError> {
     SYSTEMS
         .iter()
         .find(|s| s.id() == id)
-        .ok_or_else(|| ModelError::UnknownSystem {
-            id: id.to_string(),
-            known: SYSTEMS
-                .iter()
-                .map(|s| s.id())
-                .collect::<Vec<_>>()
-                .join(", "),
-        })
+        .ok_or_else(|| ModelError::unknown_system(id, SYSTEMS.iter().map(System::id)))
 }
 
 #[cfg(test)]

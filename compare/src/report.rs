@@ -5,7 +5,6 @@
 
 use std::fmt::Write as _;
 use std::fs;
-use std::io;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -15,6 +14,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::error::ScenarioError;
+use crate::files::{self, WriteError, write_atomically};
 use crate::front::{FrontReport, Grid, front};
 use crate::local::{LocalReport, LocalSpec, local};
 use crate::registry::{self, SYSTEMS, System};
@@ -777,49 +777,6 @@ pub fn strip_timings(value: &mut serde_json::Value) {
     }
 }
 
-/// Why a file (of a report, a CSV, a scenario) could not be written.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot write {}: {source}", path.display())]
-pub struct WriteError {
-    pub path: PathBuf,
-    #[source]
-    pub source: io::Error,
-}
-
-/// Writes `content` to `path` through a temporary file beside it (`.NAME.tmp`) and a rename,
-/// so that an interrupted write never leaves half a file under `path`; a failed write removes
-/// its temporary file.
-pub fn write_atomically(path: &Path, content: &str) -> Result<(), WriteError> {
-    let fail = |source| WriteError {
-        path: path.to_path_buf(),
-        source,
-    };
-    let name = path
-        .file_name()
-        .map_or_else(|| "xval".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    let written = fs::write(&tmp, content).and_then(|()| fs::rename(&tmp, path));
-    if written.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    written.map_err(fail)
-}
-
-/// Creates `dir` if needed and checks that a file can be written in it: before the work whose
-/// results go there, not after.
-pub fn prepare_dir(dir: &Path) -> Result<(), WriteError> {
-    let fail = |source| WriteError {
-        path: dir.to_path_buf(),
-        source,
-    };
-    if dir.exists() && !dir.is_dir() {
-        return Err(fail(io::Error::other("it is a file, not a directory")));
-    }
-    fs::create_dir_all(dir).map_err(fail)?;
-    write_atomically(&dir.join(".xval-probe"), "")?;
-    fs::remove_file(dir.join(".xval-probe")).map_err(fail)
-}
-
 /// The content of `report.json`: the report without wall-clock timings (in `timings.json`)
 /// and trajectories (in the plots and the CSV files), so it is the same bytes from run to run.
 pub fn json(report: &Report) -> serde_json::Value {
@@ -836,14 +793,22 @@ pub fn json(report: &Report) -> serde_json::Value {
 }
 
 /// Writes `index.html`, `report.json`, `timings.json`, `summary.md` (and with `csv` the
-/// trajectories) into `dir`, created if needed.
-pub fn write(report: &Report, dir: &Path, csv: bool) -> Result<Vec<PathBuf>, WriteError> {
+/// trajectories; without `timings` no `timings.json`) into `dir`, created if needed. Once they are complete, the files an older
+/// report wrote there and this one did not are removed — only those, as listed in the
+/// directory's manifest ([`files::MANIFEST`]; without one, the names a report writes) — and
+/// the manifest is replaced.
+pub fn write(
+    report: &Report,
+    dir: &Path,
+    csv: bool,
+    timings: bool,
+) -> Result<Vec<PathBuf>, WriteError> {
     fs::create_dir_all(dir).map_err(|source| WriteError {
         path: dir.to_path_buf(),
         source,
     })?;
     let value = json(report);
-    let timings = TimingsFile {
+    let timings_file = TimingsFile {
         schema_version: SCHEMA_VERSION,
         runs: report
             .runs
@@ -859,9 +824,11 @@ pub fn write(report: &Report, dir: &Path, csv: bool) -> Result<Vec<PathBuf>, Wri
     let mut files = vec![
         ("index.html".to_string(), crate::html::render(report)),
         ("report.json".to_string(), pretty(&value)),
-        ("timings.json".to_string(), pretty(&timings)),
         ("summary.md".to_string(), summary_markdown(report)),
     ];
+    if timings {
+        files.insert(2, ("timings.json".to_string(), pretty(&timings_file)));
+    }
     if csv {
         fs::create_dir_all(dir.join("csv")).map_err(|source| WriteError {
             path: dir.join("csv"),
@@ -870,19 +837,44 @@ pub fn write(report: &Report, dir: &Path, csv: bool) -> Result<Vec<PathBuf>, Wri
         for r in &report.runs {
             if let Some(tr) = &r.trajectory {
                 files.push((
-                    format!("csv/{}-{}.csv", r.system, r.scenario.flavour),
+                    csv_name(r.system, r.scenario.flavour),
                     trajectory_csv(&r.scenario.states, tr),
                 ));
             }
         }
     }
+    let old = files::read_manifest(dir).unwrap_or_else(names_a_report_writes);
     let mut written = Vec::new();
+    let mut names = Vec::new();
     for (name, content) in files {
-        let path = dir.join(name);
+        let path = dir.join(&name);
         write_atomically(&path, &content)?;
         written.push(path);
+        names.push(name);
     }
+    files::replace_manifest(dir, &old, &names)?;
     Ok(written)
+}
+
+/// The name of a run's trajectory file in a report directory.
+fn csv_name(system: &str, flavour: &str) -> String {
+    format!("csv/{system}-{flavour}.csv")
+}
+
+/// What a report of an xval without manifests may have written: its four files and a CSV per
+/// system and flavour.
+fn names_a_report_writes() -> std::collections::BTreeSet<String> {
+    let mut names: std::collections::BTreeSet<String> =
+        ["index.html", "report.json", "timings.json", "summary.md"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+    for s in SYSTEMS {
+        for f in s.flavours {
+            names.insert(csv_name(s.model.info.id, f.name));
+        }
+    }
+    names
 }
 
 /// Trajectories as CSV: `t`, then `reference_<state>`, `engine_<state>`, `same_class_<state>`

@@ -118,6 +118,24 @@ impl Scenario {
         let params = Params::resolve(info, &self.params)?;
         let model = system.model.build(&params, variant)?;
         model.check_state(&self.initial_state)?;
+        // A start beyond the blow-up bound would be reported as a blow-up at t = 0 (the bound
+        // holds for continuous models; a discrete map's states may grow by design).
+        if let Some((k, &v)) = self
+            .initial_state
+            .iter()
+            .enumerate()
+            .find(|(_, v)| info.kind == analytic::Kind::Continuous && v.abs() > crate::run::BLOW_UP)
+        {
+            return Err(ScenarioError::field(
+                "initial_state",
+                format!("{} = {}", info.states[k].name, Num(v)),
+                format!(
+                    "beyond the blow-up bound ±{:e} of the comparator: a run from there ends \
+                     `diverged` before its first step",
+                    crate::run::BLOW_UP
+                ),
+            ));
+        }
         let flavour = match &self.flavour {
             None => system.flavours.first().ok_or_else(|| {
                 ScenarioError::field(

@@ -250,7 +250,7 @@ pub fn to_toml(s: &Scenario) -> String {
 /// Reads a scenario file.
 pub fn load(path: &Path) -> Result<Scenario, FileError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| FileError {
+    let text = crate::files::read_capped(path).map_err(|e| FileError {
         file: name.clone(),
         line: None,
         message: format!("cannot read: {e}"),

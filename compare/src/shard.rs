@@ -28,7 +28,8 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::ScenarioError;
-use crate::report::{Progress, WriteError, write_atomically};
+use crate::files::{WriteError, write_atomically};
+use crate::report::Progress;
 
 /// The `format` of a shard file's header.
 pub const FORMAT: &str = "xval-shard";
@@ -159,11 +160,9 @@ pub fn write_shard<P: Plan>(
     dir: &Path,
     progress: &dyn Progress,
 ) -> Result<(PathBuf, usize), ShardError> {
-    // Before the work: a directory that cannot be made fails now, not after hours.
-    fs::create_dir_all(dir).map_err(|source| WriteError {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    // Before the work: a directory that cannot be made or written into, or a shard file that
+    // cannot be replaced, fails now, not after hours.
+    crate::files::check_output(&dir.join(shard.file_name()))?;
     let started = Instant::now();
     let outputs = run_units(plan, shard, progress)?;
     let header = HeaderLine {

@@ -34,10 +34,10 @@ const BLOW_UPS: &[BlowUp] = &[
             "--flavour",
             "multibody",
             "--state",
-            "0,1e13",
+            "0,9.9e11",
         ],
         "engine",
-        at(1.0 / 60.0),
+        at(61.0 / 60.0),
         "qdot = ",
     ),
     (
@@ -48,10 +48,10 @@ const BLOW_UPS: &[BlowUp] = &[
             "--flavour",
             "multibody",
             "--state",
-            "0,0,1e13,0",
+            "0,0,9.9e11,0",
         ],
         "engine",
-        at(1.0 / 60.0),
+        at(61.0 / 60.0),
         "xdot = ",
     ),
     (
@@ -208,7 +208,7 @@ fn a_report_over_a_directory_with_a_blow_up_runs_to_the_end() {
     );
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(
-        table.contains("diverged (engine at t = 0.017 s)"),
+        table.contains("diverged (engine at t = 1.017 s)"),
         "{table}"
     );
     let text = std::fs::read_to_string(dir.join("report.json")).unwrap();
@@ -233,7 +233,7 @@ fn a_report_over_a_directory_with_a_blow_up_runs_to_the_end() {
     assert!(html.contains("diverged"));
     let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     assert!(
-        summary.contains("diverged (engine at t = 0.017 s)"),
+        summary.contains("diverged (engine at t = 1.017 s)"),
         "{summary}"
     );
     let _ = std::fs::remove_dir_all(&dir);

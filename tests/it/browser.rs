@@ -1,8 +1,10 @@
 //! The HTML report rendered in headless Chromium: no console errors, every plot present and
-//! drawn, and a screenshot saved beside the report (`target/xval-report/screenshot.png`).
+//! drawn, and a screenshot saved beside the test's own `--quick` report
+//! (`target/xval-browser-test/`, never the real report's `target/xval-report/`).
 //!
-//! Chromium is Debian's `chromium` package (`.ci/run` installs it). Without it this test fails,
-//! saying how to install it; `XVAL_SKIP_BROWSER=1` skips it with a loud warning instead.
+//! Chromium is Debian's `chromium` package (`.ci/run` installs it). Without it this test says
+//! loudly that it was skipped and how to run it, and passes — a fresh machine with only Rust
+//! passes `cargo test`; with `XVAL_REQUIRE_BROWSER=1` (set by `.ci/run`) it fails instead.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -92,24 +94,40 @@ fn body_attribute<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
     Some(&body[start..start + end])
 }
 
+/// The directory of this test's report and screenshot: `target/xval-browser-test/` (beside the
+/// real report, not in it).
+fn own_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"), PathBuf::from);
+    target.join("xval-browser-test")
+}
+
+/// What the test does without Chromium: fails under `XVAL_REQUIRE_BROWSER=1`, else says loudly
+/// that the page was not checked and how to check it.
+fn no_browser() {
+    let how = "install Debian's `chromium` package (apt-get install chromium) or point \
+               XVAL_CHROMIUM at a Chromium, then rerun `cargo test --release --test it browser`";
+    assert!(
+        std::env::var("XVAL_REQUIRE_BROWSER").as_deref() != Ok("1"),
+        "no Chromium found and XVAL_REQUIRE_BROWSER=1: {how}"
+    );
+    eprintln!(
+        "\n!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n\
+         !!! browser test SKIPPED: no Chromium found.                           !!!\n\
+         !!! The HTML report was NOT checked in a browser. To check it:         !!!\n\
+         !!! {how}\n\
+         !!! (XVAL_REQUIRE_BROWSER=1 makes a missing Chromium a failure.)       !!!\n\
+         !!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n"
+    );
+}
+
 #[test]
 fn report_renders_in_chromium_without_console_errors_and_with_every_plot_drawn() {
     let Some(chromium) = chromium() else {
-        if std::env::var("XVAL_SKIP_BROWSER").as_deref() == Ok("1") {
-            eprintln!(
-                "\n!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n\
-                 !!! browser test SKIPPED: no Chromium (XVAL_SKIP_BROWSER=1).           !!!\n\
-                 !!! The HTML report was NOT checked in a browser.                      !!!\n\
-                 !!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n"
-            );
-            return;
-        }
-        panic!(
-            "no Chromium found: install Debian's `chromium` package (apt-get install chromium), \
-             point XVAL_CHROMIUM at a browser, or set XVAL_SKIP_BROWSER=1 to skip this check"
-        );
+        no_browser();
+        return;
     };
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("browser-report");
+    let dir = own_dir();
     let out = xval(&["report", "--quick", "--out", dir.to_str().unwrap()]);
     assert!(
         out.status.success(),
@@ -165,8 +183,7 @@ fn report_renders_in_chromium_without_console_errors_and_with_every_plot_drawn()
         "plots without data"
     );
 
-    let shot = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/xval-report/screenshot.png");
-    std::fs::create_dir_all(shot.parent().unwrap()).unwrap();
+    let shot = dir.join("screenshot.png");
     let _ = std::fs::remove_file(&shot);
     headless(
         &chromium,
@@ -196,7 +213,8 @@ fn the_checks_catch_a_console_error_an_empty_plot_and_a_remote_script() {
         vec!["https://cdn.example/x.js".to_string()]
     );
     let Some(chromium) = chromium() else {
-        return; // The test above already fails (or warns) without Chromium.
+        no_browser();
+        return;
     };
     let page = Path::new(env!("CARGO_TARGET_TMPDIR")).join("broken.html");
     let mut html = compare::html::render_page_for_test(

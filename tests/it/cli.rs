@@ -1,5 +1,8 @@
 //! The command line: the contract of DESIGN.md, and bad input.
 
+use std::path::Path;
+use std::process::Command;
+
 use crate::support::{assert_bad_input, xval, xval_json};
 
 #[test]
@@ -128,7 +131,12 @@ const BAD_INPUT: &[(&str, &[&str], &[&str])] = &[
     (
         "unknown system",
         &["eval", "pendulm", "--state", "1,0"],
-        &["pendulm", "pendulum"],
+        &["pendulm", "did you mean 'pendulum'", "known: "],
+    ),
+    (
+        "unknown system (case)",
+        &["run", "Pendulum"],
+        &["Pendulum", "did you mean 'pendulum'"],
     ),
     (
         "unknown flavour",
@@ -604,6 +612,88 @@ const BAD_INPUT: &[(&str, &[&str], &[&str])] = &[
         &["merge", "tests"],
         &["tests", "shard"],
     ),
+    // No silent wrong result (issue 16 §3).
+    (
+        "conflicting flags",
+        &["run", "pendulum", "--joints", "impulse", "--flavour", "multibody"],
+        &["--joints impulse", "--flavour multibody", "conflict"],
+    ),
+    (
+        "whole number beyond 2^53",
+        &["eval", "fibonacci", "--state", "9007199254740993,0"],
+        &["--state: entry 1", "9007199254740993", "2^53"],
+    ),
+    (
+        "subnormal mass",
+        &["run", "pendulum", "--param", "m=1e-320"],
+        &["parameter m = 1e-320", "physical range 1e-12 … 1e12"],
+    ),
+    (
+        "huge length",
+        &["run", "pendulum", "--param", "l=1e200"],
+        &["parameter l = 1e200", "physical range"],
+    ),
+    (
+        "start beyond the blow-up bound",
+        &["run", "pendulum", "--state", "1e300,0"],
+        &["initial_state = q = 1e300", "blow-up bound ±1e12"],
+    ),
+    (
+        "horizon not a whole number of steps",
+        &["run", "pendulum", "--t-end", "0.1", "--dt", "0.06"],
+        &["--t-end 0.1", "--dt 0.06", "0.12 s (2 steps)"],
+    ),
+    (
+        "outputs that would be skipped",
+        &[
+            "run",
+            "pendulum",
+            "--save-scenario",
+            "target/x.toml",
+            "--csv",
+            "target/y.csv",
+            "--json",
+        ],
+        &["--save-scenario target/x.toml with --csv", "skipped"],
+    ),
+    (
+        "an output over an input",
+        &[
+            "run",
+            "--scenario",
+            "examples/pendulum.toml",
+            "--csv",
+            "./examples/pendulum.toml",
+        ],
+        &["--csv ./examples/pendulum.toml", "input of --scenario"],
+    ),
+    (
+        "two outputs into one file",
+        &[
+            "run",
+            "pendulum",
+            "--save-scenario",
+            "target/same.out",
+            "--csv",
+            "target/same.out",
+        ],
+        &["--csv target/same.out", "output of --save-scenario"],
+    ),
+    (
+        "endless scenario file",
+        &["run", "--scenario", "/dev/zero"],
+        &["/dev/zero", "1 MiB cap"],
+    ),
+    (
+        "unwritable shard directory, before the work",
+        &["sweep", "pendulum", "--shard", "0/2", "--out", "/proc"],
+        &["cannot write /proc"],
+    ),
+    (
+        "a 130-character parameter name",
+        &["eval", "pendulum", "--state", "1,0", "--param", "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa=1"],
+        &["unknown parameter", "characters)", "m, l, g"],
+    ),
 ];
 
 /// Runs a table; returns each case's `(what, command as typed, message)`.
@@ -749,4 +839,153 @@ fn every_non_physical_parameter_is_refused_by_name() {
         .map(|(a, n)| (a.as_slice(), n.as_slice()))
         .collect();
     assert_bad_input(&table);
+}
+
+/// A 100 000-character name is not echoed whole: the message stays one short line.
+#[test]
+fn a_huge_name_is_cut_in_the_echo() {
+    let name = "n".repeat(100_000);
+    let param = format!("{name}=1");
+    let out = xval(&["eval", "pendulum", "--state", "1,0", "--param", &param]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // Measured: 190 characters (80 of the name); the margin allows rewording.
+    assert!(stderr.chars().count() < 400, "{} characters", stderr.len());
+    assert!(stderr.contains("(100002 characters)"), "{stderr}");
+    let out = xval(&["run", &name]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stderr.len() < 1000, "{} bytes", out.stderr.len());
+}
+
+/// `RAYON_NUM_THREADS` is a whole number from 1 to 4 × the cores, or exit 2 naming it.
+#[test]
+fn rayon_num_threads_is_checked() {
+    let with = |value: &str| {
+        Command::new(env!("CARGO_BIN_EXE_xval"))
+            .args(["eval", "pendulum", "--state", "1,0"])
+            .env("RAYON_NUM_THREADS", value)
+            .output()
+            .unwrap()
+    };
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    for bad in ["abc", "-1", "0", "100000", &(4 * cores + 1).to_string()] {
+        let out = with(bad);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {stderr}");
+        assert!(
+            stderr.contains(&format!("RAYON_NUM_THREADS = '{bad}'"))
+                && stderr.contains(&format!("from 1 to {}", 4 * cores)),
+            "{stderr}"
+        );
+    }
+    for good in ["1", &(4 * cores).to_string()] {
+        assert!(with(good).status.success(), "{good}");
+    }
+}
+
+/// One step is "1 step".
+#[test]
+fn one_step_is_singular() {
+    let out = xval(&["run", "pendulum", "--dt", "0.5", "--t-end", "0.5"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("horizon 0.5 s (1 step)"), "{text}");
+    assert!(!text.contains("1 steps"), "{text}");
+}
+
+/// `--csv` into a device writes into it, and through a symlink to its target: neither is
+/// replaced by a regular file.
+#[test]
+fn outputs_go_through_devices_and_symlinks() {
+    use std::os::unix::fs::FileTypeExt;
+    let args = ["run", "pendulum", "--t-end", "0.1", "--csv"];
+    let out = xval(&[&args[..], &["/dev/null"]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let meta = std::fs::symlink_metadata("/dev/null").unwrap();
+    assert!(meta.file_type().is_char_device(), "/dev/null was replaced");
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("csv-through-link");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    std::os::unix::fs::symlink("target.csv", dir.join("link.csv")).unwrap();
+    let link = dir.join("link.csv");
+    let out = xval(&[&args[..], &[link.to_str().unwrap()]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    let csv = std::fs::read_to_string(dir.join("target.csv")).unwrap();
+    assert!(csv.starts_with("t,"), "{csv}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `xval baseline` run from another directory finds the workspace's baselines and says where.
+#[test]
+fn baseline_from_another_directory_finds_the_workspace() {
+    let out = Command::new(env!("CARGO_BIN_EXE_xval"))
+        .args(["baseline", "integrator"])
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
+    let wanted = format!("baselines in {}/tests/baselines", env!("CARGO_MANIFEST_DIR"));
+    assert!(stdout.starts_with(&wanted), "{stdout}");
+    assert!(!stdout.contains("MISSING"), "{stdout}");
+}
+
+/// A report into an older report's directory leaves only its own files: the older report's
+/// CSVs and `timings.json` (now `--no-timings`) go, a file xval did not write stays.
+#[test]
+fn a_report_removes_only_the_stale_files_xval_wrote() {
+    let base = Path::new(env!("CARGO_TARGET_TMPDIR")).join("stale-report");
+    let _ = std::fs::remove_dir_all(&base);
+    let scenarios = base.join("scenarios");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    let scenario = |flavour: &str| {
+        std::fs::write(
+            scenarios.join("a.toml"),
+            format!("system = \"pendulum\"\nflavour = \"{flavour}\"\nhorizon = 0.5\n"),
+        )
+        .unwrap();
+    };
+    let out = base.join("report");
+    let report = |extra: &[&str]| {
+        let mut args = vec![
+            "report",
+            "--quiet",
+            "--scenarios",
+            scenarios.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = xval(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let files = || {
+        let mut names: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    scenario("multibody");
+    report(&["--csv"]);
+    assert!(out.join("csv/pendulum-multibody.csv").is_file());
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    scenario("impulse");
+    report(&["--no-timings"]);
+    assert_eq!(
+        files(),
+        [
+            ".xval-manifest",
+            "index.html",
+            "notes.txt",
+            "report.json",
+            "summary.md"
+        ]
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join(".xval-manifest")).unwrap(),
+        "index.html\nreport.json\nsummary.md\n"
+    );
+    let _ = std::fs::remove_dir_all(&base);
 }
