@@ -101,7 +101,7 @@ pub enum Command {
     /// Check the metrics against the committed baselines (exit 1 on a change), or refresh them.
     Baseline(BaselineArgs),
     /// Benchmark report: per system and flavour, engine µs/step, analytic ns/step, reference
-    /// cost over the engine's, harness overhead (wall clock, measured by this command).
+    /// cost over the engine's, harness overhead (thread CPU time, measured by this command).
     Bench(BenchArgs),
     /// Merge the shard files of a sharded sweep or front (`--shard I/N`) into its report.
     Merge(MergeArgs),
@@ -393,7 +393,7 @@ pub struct ReportArgs {
 pub struct BenchArgs {
     /// Systems to benchmark (default: every system), each in every flavour.
     pub systems: Vec<String>,
-    /// Runs of each scenario; each figure is its smallest over them.
+    /// Runs of each scenario; a row is the run with the smallest total, its parts as that run measured them.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
     pub repeat: u32,
     /// Print one JSON object.

@@ -5,30 +5,39 @@
 //! Measured by the command itself, on the binary being used: `cargo bench` results exist only
 //! where someone ran the benches from the source tree, for whatever build that was, and
 //! criterion's files are not an interface. Each scenario runs [`BenchSpec::repeat`] times, one
-//! after the other on one thread (runs in parallel would compete for the cores they time), and
-//! each figure is its smallest over the repetitions: preemption only ever adds time, and it
-//! strikes one stretch of one run (taking the run with the smallest total still let a
-//! preempted reference read 1.2× the engine where its twin, the same work, read 0.3×). The
-//! harness's share is the smallest total less the smallest of each part.
+//! after the other on one thread (runs in parallel would compete for the cores they time). Every
+//! part is the thread's CPU time ([`crate::cpu`]), which a preemption does not inflate, and a
+//! row is the repetition with the smallest total, its parts as that run measured them: the
+//! minimum of each part separately mixed runs, and a preemption that landed in every repeat of
+//! the total but not in the parts' minima flipped the harness share between invocations
+//! (car/rail 1.5 % ↔ 33 %, issue 17).
+//!
+//! The harness's cost is per tick against the engine's: `harness %` for runs of at least
+//! [`SHARE_TICKS`] ticks; a shorter run (the 20- and 30-tick discrete systems) shows its harness
+//! ns/tick instead, since there a tick's fixed costs (setup, the reports) are no share of
+//! anything.
 //!
 //! Columns (from [`Timings`] of `xval run --json`):
 //!
 //! | column | what |
 //! |---|---|
-//! | total ms | the whole run, setup included |
+//! | total ms | the whole run's CPU time, setup included |
 //! | engine µs/step | the second formulation's step (a Rapier step, a formulation's tick) |
 //! | sie ns/tick | the same-class integrator of every run (semi-implicit Euler, `substeps` per tick) |
 //! | rk4 ns/step | the harness's RK4 at the scenario's `dt`, one step per tick, timed alone |
 //! | reference / engine | DOP853 landing on every tick, over the engine's time |
-//! | twin / engine | the trust horizon's twin reference (a second DOP853), over the engine's time |
-//! | harness % | `total − engine − sie − reference − twin`, of `total`: metrics, input, bookkeeping, setup |
-//! | harness+twin % | the same with the twin counted as harness (the literal `total − (engine + analytic + reference)`) |
+//! | twin / engine | the trust horizon's perturbation (the variational equation), over the engine's time |
+//! | harness | `total − engine − sie − reference − twin` (metrics, input, bookkeeping, setup) per tick, over the engine's per tick, or ns/tick below [`SHARE_TICKS`] ticks |
+//!
+//! Two invocations under load (`yes > /dev/null` beside them on the 2-core machine) agree to
+//! within ±20 % per figure; the measured table is in `docs/bench-under-load.md`.
 
-use std::time::Instant;
+use std::time::Duration;
 
 use analytic::Method;
 use serde::Serialize;
 
+use crate::cpu::ThreadTime;
 use crate::error::ScenarioError;
 use crate::report::{Progress, table};
 use crate::run::{RunOptions, Timings, run};
@@ -47,6 +56,9 @@ impl Default for BenchSpec {
     }
 }
 
+/// Runs of at least this many ticks report the harness as a share of the engine's cost.
+pub const SHARE_TICKS: u64 = 1000;
+
 /// One system × flavour.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BenchRow {
@@ -60,11 +72,12 @@ pub struct BenchRow {
     pub rk4_ns_per_step: f64,
     pub reference_over_engine: f64,
     pub twin_over_engine: f64,
-    /// `(total − engine − same_class − reference − twin) / total`.
-    pub harness_fraction: f64,
-    /// `(total − engine − same_class − reference) / total`: the twin counted as harness.
-    pub harness_with_twin_fraction: f64,
-    /// Each figure's smallest over the repetitions.
+    /// `total − engine − same_class − reference − twin`, per tick, ns.
+    pub harness_ns_per_tick: f64,
+    /// The harness's per-tick cost over the engine's, for runs of at least [`SHARE_TICKS`]
+    /// ticks (absent for shorter runs: see [`BenchRow::harness_ns_per_tick`]).
+    pub harness_over_engine: Option<f64>,
+    /// The repetition with the smallest total, every part as it measured it.
     pub timings: Timings,
 }
 
@@ -89,19 +102,14 @@ pub fn bench(
         let mut t = run(&resolved, RunOptions::default())?.timings;
         for _ in 1..repeat {
             let again = run(&resolved, RunOptions::default())?.timings;
-            t = Timings {
-                engine: t.engine.min(again.engine),
-                reference: t.reference.min(again.reference),
-                analytic: t.analytic.min(again.analytic),
-                metrics: t.metrics.min(again.metrics),
-                twin: t.twin.min(again.twin),
-                total: t.total.min(again.total),
-                engine_us_per_step: t.engine_us_per_step.min(again.engine_us_per_step),
-            };
+            if again.total < t.total {
+                t = again;
+            }
         }
         let ticks = resolved.ticks.max(1);
         let per_tick = |seconds: f64| seconds / ticks as f64;
         let engine = t.engine.max(f64::MIN_POSITIVE);
+        let harness = (t.total - t.engine - t.analytic - t.reference - t.twin).max(0.0);
         let rk4 = (0..repeat)
             .map(|_| rk4_seconds(&resolved))
             .collect::<Result<Vec<_>, _>>()?
@@ -116,10 +124,8 @@ pub fn bench(
             rk4_ns_per_step: 1e9 * per_tick(rk4),
             reference_over_engine: t.reference / engine,
             twin_over_engine: t.twin / engine,
-            harness_fraction: (t.total - t.engine - t.analytic - t.reference - t.twin).max(0.0)
-                / t.total,
-            harness_with_twin_fraction: (t.total - t.engine - t.analytic - t.reference).max(0.0)
-                / t.total,
+            harness_ns_per_tick: 1e9 * per_tick(harness),
+            harness_over_engine: (ticks >= SHARE_TICKS).then(|| harness / engine),
             timings: t,
         });
         progress.done(&format!(
@@ -131,25 +137,34 @@ pub fn bench(
     Ok(BenchReport { repeat, rows })
 }
 
-/// Seconds the harness's RK4 takes over the scenario's ticks, with its input held.
+/// CPU seconds the harness's RK4 takes over the scenario's ticks, with its input held: the
+/// inputs of a block of ticks are sampled first, then the block is stepped and timed once (a
+/// read of the thread's clock costs about what a cheap model's step does).
 fn rk4_seconds(s: &Resolved) -> Result<f64, ScenarioError> {
+    const BLOCK: u64 = 64;
     let mut stepper = s.model.integrator(Method::Rk4, s.engine.dt, 1);
     let start_error =
         |e: analytic::StepError| ScenarioError::field("initial_state", "", e.to_string());
     stepper.reset(0.0, &s.initial_state).map_err(start_error)?;
-    let mut u = vec![0.0; s.model.info().m()];
-    let mut spent = 0.0;
-    for k in 0..s.ticks {
-        s.sample_input(k as f64 * s.engine.dt, &mut u);
-        let start = Instant::now();
-        let stepped = stepper.step(&u);
-        spent += start.elapsed().as_secs_f64();
+    let m = s.model.info().m();
+    let mut u = vec![0.0; BLOCK as usize * m];
+    let mut spent = Duration::ZERO;
+    let mut k0 = 0;
+    while k0 < s.ticks {
+        let len = (s.ticks - k0).min(BLOCK) as usize;
+        for (j, uj) in u.chunks_mut(m.max(1)).take(len).enumerate() {
+            s.sample_input((k0 + j as u64) as f64 * s.engine.dt, &mut uj[..m]);
+        }
+        let start = ThreadTime::now();
         // RK4 may leave the domain where the engine does not (a coarse dt): time what it did.
+        let stepped = (0..len).try_for_each(|j| stepper.step(&u[j * m..(j + 1) * m]));
+        spent += start.elapsed();
         if stepped.is_err() {
             break;
         }
+        k0 += len as u64;
     }
-    Ok(spent)
+    Ok(spent.as_secs_f64())
 }
 
 impl BenchReport {
@@ -169,8 +184,10 @@ impl BenchReport {
                     format!("{:.0}", r.rk4_ns_per_step),
                     format!("{:.2}", r.reference_over_engine),
                     format!("{:.2}", r.twin_over_engine),
-                    format!("{:.1}", 100.0 * r.harness_fraction),
-                    format!("{:.1}", 100.0 * r.harness_with_twin_fraction),
+                    match r.harness_over_engine {
+                        Some(share) => format!("{:.1} %", 100.0 * share),
+                        None => format!("{:.0} ns/tick", r.harness_ns_per_tick),
+                    },
                 ]
             })
             .collect();
@@ -185,8 +202,7 @@ impl BenchReport {
                 "rk4 ns/step",
                 "reference/engine",
                 "twin/engine",
-                "harness %",
-                "harness+twin %",
+                "harness",
             ],
             &rows,
         );
@@ -200,8 +216,10 @@ impl BenchReport {
         let cheaper = self.rows.iter().filter(|r| r.reference_over_engine <= 1.0);
         let with_twin = self.rows.iter().filter(|r| reference_cost(r) <= 1.0);
         out.push_str(&format!(
-            "\neach figure the smallest of {} runs, one at a time on one thread (wall clock)\n",
-            self.repeat
+            "\neach row the run with the smallest total of {}, one at a time on one thread \
+             (thread CPU time); harness as a share of the engine per tick for runs of ≥ {} \
+             ticks, else ns/tick\n",
+            self.repeat, SHARE_TICKS
         ));
         out.push_str(&format!(
             "reference ≤ engine in {} of {} runs ({} with the twin)\n",
@@ -212,15 +230,50 @@ impl BenchReport {
         if let Some((row, v)) = worst(|r| r.reference_over_engine) {
             out.push_str(&format!("worst reference/engine: {v:.2}, {row}\n"));
         }
-        if let Some((row, v)) = worst(|r| r.harness_fraction) {
-            out.push_str(&format!("worst harness share: {:.1} %, {row}\n", 100.0 * v));
-        }
-        if let Some((row, v)) = worst(|r| r.harness_with_twin_fraction) {
+        if let Some((row, v)) = worst(|r| r.harness_over_engine.unwrap_or(f64::NEG_INFINITY))
+            .filter(|(_, v)| v.is_finite())
+        {
             out.push_str(&format!(
-                "worst harness share, twin counted as harness: {:.1} %, {row}\n",
+                "worst harness share (runs of ≥ {SHARE_TICKS} ticks): {:.1} % of the engine, {row}\n",
                 100.0 * v
             ));
         }
+        if let Some((row, v)) = worst(|r| r.twin_over_engine) {
+            out.push_str(&format!("worst twin/engine: {v:.3}, {row}\n"));
+        }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Structure and consistency only (no time is asserted: machines are noisy).
+    #[test]
+    fn rows_are_one_run_and_the_share_needs_enough_ticks() {
+        let plan = crate::report::plan(Some(vec![
+            Scenario::default_for("pendulum").unwrap(),
+            Scenario::default_for("dc-motor").unwrap(),
+        ]))
+        .unwrap();
+        let report = bench(&plan, BenchSpec { repeat: 3 }, &()).unwrap();
+        assert_eq!(report.rows.len(), 4);
+        for r in &report.rows {
+            let t = r.timings;
+            // The parts are those of one run: together they never exceed its total.
+            let parts = t.engine + t.reference + t.analytic + t.metrics + t.twin;
+            assert!(parts <= t.total, "{} ({}): {parts} > {}", r.system, r.flavour, t.total);
+            let harness = t.total - t.engine - t.analytic - t.reference - t.twin;
+            let ns = 1e9 * harness / r.ticks as f64;
+            assert!((r.harness_ns_per_tick - ns).abs() <= 1e-9 * ns.abs().max(1.0));
+            assert_eq!(r.harness_over_engine.is_some(), r.ticks >= SHARE_TICKS);
+            if let Some(share) = r.harness_over_engine {
+                assert!((share - harness / t.engine).abs() <= 1e-12 * share.max(1.0));
+            }
+        }
+        let table = report.table();
+        assert!(table.contains(" %"), "{table}");
+        assert!(table.contains("ns/tick"), "{table}");
     }
 }

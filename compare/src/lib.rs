@@ -22,6 +22,7 @@
 pub mod audit;
 pub mod baseline;
 pub mod bench;
+pub mod cpu;
 pub mod error;
 pub mod front;
 pub mod html;

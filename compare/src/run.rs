@@ -4,6 +4,8 @@
 
 use std::time::{Duration, Instant};
 
+use crate::cpu::ThreadTime;
+
 use analytic::{Kind, Method, StepError, Stepper};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Serialize};
@@ -153,9 +155,11 @@ pub struct Metrics {
     pub trust: TrustHorizon,
 }
 
-/// Seconds spent, wall clock. Each side's figure covers its step and the read-back of its book
-/// state; `metrics` the comparison of the states; `twin` the trust horizon's twin reference;
-/// what `total` has beyond them is the harness's own work (setup, input, bookkeeping).
+/// Seconds spent, as the running thread's CPU time ([`crate::cpu`]: a preemption adds none, so
+/// the parts do not flip under load). Each side's figure covers its step and the read-back of
+/// its book state; `metrics` the comparison of the states; `twin` the trust horizon's
+/// perturbation; what `total` has beyond them is the harness's own work (setup, input,
+/// bookkeeping). `wall` is the same stretch as `total` on the wall clock.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Timings {
     pub engine: f64,
@@ -165,6 +169,8 @@ pub struct Timings {
     /// The twin reference that measures perturbation growth (see [`crate::trust`]).
     pub twin: f64,
     pub total: f64,
+    /// `total`'s stretch on the wall clock (what a preemption or a busy core adds shows here).
+    pub wall: f64,
     /// Engine cost per tick, µs.
     pub engine_us_per_step: f64,
 }
@@ -303,18 +309,18 @@ impl Block {
     }
 }
 
-/// Times consecutive stretches of a block of ticks with one clock read each.
-struct Clock(Instant);
+/// Times consecutive stretches of a block of ticks with one read of the thread's CPU clock each.
+struct Clock(ThreadTime);
 
 impl Clock {
     fn start() -> Self {
-        Clock(Instant::now())
+        Clock(ThreadTime::now())
     }
 
-    /// Adds the time since the last lap to `spent`.
+    /// Adds the CPU time since the last lap to `spent`.
     fn lap(&mut self, spent: &mut Duration) {
-        let now = Instant::now();
-        *spent += now - self.0;
+        let now = ThreadTime::now();
+        *spent += now.since(self.0);
         self.0 = now;
     }
 }
@@ -333,6 +339,7 @@ pub fn run_with(
     options: RunOptions,
 ) -> Result<RunReport, ScenarioError> {
     let started = Instant::now();
+    let started_cpu = ThreadTime::now();
     let info = scenario.model.info();
     let model = &scenario.model;
     let dt = scenario.engine.dt;
@@ -503,7 +510,8 @@ pub fn run_with(
     };
     let (verdict, failures) = judge(scenario, &metrics, divergence.as_ref());
     let audit = crate::audit::review(engine.stepper.audit(), &metrics, scenario);
-    let total = started.elapsed().as_secs_f64();
+    let total = started_cpu.elapsed().as_secs_f64();
+    let wall = started.elapsed().as_secs_f64();
     let timings = Timings {
         engine: engine.spent.as_secs_f64(),
         reference: reference.spent.as_secs_f64(),
@@ -511,6 +519,7 @@ pub fn run_with(
         metrics: metrics_time.as_secs_f64(),
         twin: twin_time.as_secs_f64(),
         total,
+        wall,
         engine_us_per_step: 1e6 * engine.spent.as_secs_f64() / done.max(1) as f64,
     };
     Ok(RunReport {
