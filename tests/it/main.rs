@@ -1,5 +1,6 @@
 //! xval's regression tests on model accuracy: one test binary, one module per concern.
 
+mod agreement;
 mod alloc;
 mod audit;
 mod baselines;
