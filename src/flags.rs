@@ -151,11 +151,19 @@ pub struct ScenarioArgs {
     #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
     pub params: Vec<String>,
     /// A parameter for the model only, NAME=VALUE (on top of --param). Repeatable.
-    #[arg(long = "model-param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    #[arg(
+        long = "model-param",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true
+    )]
     pub model_params: Vec<String>,
     /// A parameter for the second formulation (the scene) only, NAME=VALUE (on top of
     /// --param). Repeatable.
-    #[arg(long = "scene-param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    #[arg(
+        long = "scene-param",
+        value_name = "NAME=VALUE",
+        allow_hyphen_values = true
+    )]
     pub scene_params: Vec<String>,
     /// Model variant (default: the first; see `xval list`).
     #[arg(long)]

@@ -1,6 +1,6 @@
 //! `cargo run --release -p compare --example agreement -- detect`: per system and main
 //! parameter, the smallest relative one-sided change (scene side) that the agreement verdict
-//! detects at the default settings, by bisection on the change (in log scale, between 1e-6
+//! detects at the default settings, by bisection on the change (in log scale, between 1e-10
 //! and 2e-2: the verdict is assumed to disagree for every change above the one found).
 
 use compare::Scenario;
@@ -26,7 +26,7 @@ const PAIRS: &[(&str, &str)] = &[
     ("sailboat", "m"),
 ];
 
-/// Bisection steps on log(change): 16 halve the interval [1e-6, 2e-2] to a factor 1.0006.
+/// Bisection steps on log(change): 16 narrow the interval [1e-10, 2e-2] to a factor 1.0003.
 const STEPS: usize = 16;
 
 fn disagrees(system: &str, name: &str, change: f64) -> bool {
@@ -45,7 +45,7 @@ fn main() {
     }
     println!("system               param  smallest detected change (scene side, default settings)");
     for &(system, name) in PAIRS {
-        let (mut lo, mut hi) = (1e-6f64, 2e-2f64);
+        let (mut lo, mut hi) = (1e-10f64, 2e-2f64);
         let found = if disagrees(system, name, lo) {
             format!("≤ {lo:.1e}")
         } else if !disagrees(system, name, hi) {
@@ -59,7 +59,7 @@ fn main() {
                     lo = mid;
                 }
             }
-            format!("{:.2} %", 100.0 * hi)
+            format!("{:.1e} ({:.4} %)", hi, 100.0 * hi)
         };
         println!("{system:20} {name:6} {found}");
     }

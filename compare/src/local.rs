@@ -427,12 +427,7 @@ pub fn measure(
 }
 
 /// `samples` states inside the model's domain and inputs, from the box.
-fn sample(
-    scenario: &Resolved,
-    bounds: &SamplingBox,
-    samples: usize,
-    seed: u64,
-) -> Vec<Point> {
+fn sample(scenario: &Resolved, bounds: &SamplingBox, samples: usize, seed: u64) -> Vec<Point> {
     let mut rng = SplitMix64::new(seed);
     (0..samples)
         .map_while(|_| analytic::sample::draw(scenario.model.as_ref(), bounds, &mut rng))

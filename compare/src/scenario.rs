@@ -135,11 +135,7 @@ impl Scenario {
             let mut p = params.clone();
             for (k, (name, value)) in extra.iter().enumerate() {
                 if extra[..k].iter().any(|(n, _)| n == name) {
-                    return Err(ScenarioError::field(
-                        field,
-                        name.clone(),
-                        "given twice",
-                    ));
+                    return Err(ScenarioError::field(field, name.clone(), "given twice"));
                 }
                 p.set(name, *value).map_err(|e| {
                     ScenarioError::field(field, format!("{name}={}", Num(*value)), e.to_string())

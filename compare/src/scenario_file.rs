@@ -260,8 +260,16 @@ pub fn to_toml(s: &Scenario) -> String {
         initial_state: &s.initial_state,
         input: &s.input,
         params: s.params.iter().map(|(k, v)| (k.as_str(), *v)).collect(),
-        model_params: s.model_params.iter().map(|(k, v)| (k.as_str(), *v)).collect(),
-        scene_params: s.scene_params.iter().map(|(k, v)| (k.as_str(), *v)).collect(),
+        model_params: s
+            .model_params
+            .iter()
+            .map(|(k, v)| (k.as_str(), *v))
+            .collect(),
+        scene_params: s
+            .scene_params
+            .iter()
+            .map(|(k, v)| (k.as_str(), *v))
+            .collect(),
         engine: &s.engine,
         tolerances: &s.tolerances,
         reference: &s.reference,

@@ -116,8 +116,7 @@ fn every_one_sided_mutation_of_one_percent_disagrees() {
                 Side::Scene => s.scene_params = one(name, value),
             }
         });
-        if a.verdict != Verdict::Disagree || !a.findings.iter().any(|f| f.component == component)
-        {
+        if a.verdict != Verdict::Disagree || !a.findings.iter().any(|f| f.component == component) {
             missed.push(format!(
                 "{system} {side:?} {name} × {factor}: {} (expected {component} named)",
                 a.lines()
@@ -146,8 +145,7 @@ fn the_printed_variants_disagree_naming_the_component() {
                 s.flavour = Some(f.to_string());
             }
         });
-        if a.verdict != Verdict::Disagree || !a.findings.iter().any(|f| f.component == component)
-        {
+        if a.verdict != Verdict::Disagree || !a.findings.iter().any(|f| f.component == component) {
             missed.push(format!("{system} {variant:?} {flavour:?}: {}", a.lines()));
         }
     }

@@ -57,7 +57,11 @@ fn fields_that_do_not_tend_to_f(
                             k.system, k.flavour, k.why
                         ));
                     }
-                    let finest = f.steps.last().and_then(|s| s.field.as_ref()).map(|d| d.median);
+                    let finest = f
+                        .steps
+                        .last()
+                        .and_then(|s| s.field.as_ref())
+                        .map(|d| d.median);
                     let modest = spec.dts.len() == MODEST_LADDER.len();
                     if modest
                         && !finest.is_some_and(|m| {

@@ -19,8 +19,8 @@
 
 pub mod facts;
 
-use analytic::sample::SplitMix64;
 use analytic::Kind;
+use analytic::sample::SplitMix64;
 use rapier_scenes::{EngineSettings, Flavour};
 use serde::Serialize;
 
@@ -305,10 +305,8 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
         }
         Some(Explains::Differs) if !floors.is_empty() => {
             findings.extend(floors.into_iter().map(|mut f| {
-                f.text.push_str(&format!(
-                    " — expected: {}",
-                    fact.map_or("", |f| f.why)
-                ));
+                f.text
+                    .push_str(&format!(" — expected: {}", fact.map_or("", |f| f.why)));
                 f
             }));
         }
@@ -378,9 +376,7 @@ fn field_floors(
     let dts: Vec<f64> = field.steps.iter().map(|s| s.dt).collect();
     let mut out = Vec::new();
     for (i, m) in medians.iter().enumerate() {
-        let size = points
-            .iter()
-            .fold(1.0f64, |a, (x, _)| a.max(x[i].abs()));
+        let size = points.iter().fold(1.0f64, |a, (x, _)| a.max(x[i].abs()));
         let finest = m[m.len() - 1];
         if finest <= FIELD_ROUND_OFF * size || m.iter().all(|v| *v <= FIELD_ROUND_OFF * size) {
             continue;
@@ -538,9 +534,7 @@ fn discrete(
     };
     let step = &map.steps[0];
     for (i, c) in step.components.iter().enumerate() {
-        let size = points
-            .iter()
-            .fold(1.0f64, |a, (x, _)| a.max(x[i].abs()));
+        let size = points.iter().fold(1.0f64, |a, (x, _)| a.max(x[i].abs()));
         if c.max > MAP_ROUND_OFF * size {
             findings.push(Finding {
                 component: c.name.to_string(),
