@@ -1,6 +1,7 @@
 //! xval's regression tests on model accuracy: one test binary, one module per concern.
 
 mod accuracy;
+mod agreement;
 mod alloc;
 mod audit;
 mod baselines;
