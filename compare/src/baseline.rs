@@ -99,7 +99,14 @@ pub struct Baseline {
     pub scenario: String,
     pub flavour: String,
     pub generator: String,
+    /// The accuracy verdict (the run's verdict).
     pub verdict: String,
+    /// The regression-band verdict (`tolerances.state`).
+    #[serde(default)]
+    pub band_verdict: String,
+    /// The agreement verdict (issue 12 §1a): `null` until a build measures it.
+    #[serde(default)]
+    pub agreement: Option<String>,
     /// Codes of the audit flags raised.
     pub audit: Vec<String>,
     pub metrics: Vec<Metric>,
@@ -153,10 +160,9 @@ pub fn measure(
             scenario: name.to_string(),
             flavour: flavour.name.to_string(),
             generator: format!("xval {}", env!("CARGO_PKG_VERSION")),
-            verdict: serde_json::to_value(report.verdict)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default(),
+            verdict: report.verdict.word().to_string(),
+            band_verdict: report.band_verdict.word().to_string(),
+            agreement: None,
             audit: report.audit.iter().map(|f| f.code.to_string()).collect(),
             metrics,
         });
@@ -197,6 +203,18 @@ fn run_metrics(r: &RunReport) -> Vec<Metric> {
         out.push(Metric::new(
             "run.engine.constraint_residual.max",
             res,
+            Family::Error,
+        ));
+    }
+    for c in &r.accuracy.components {
+        out.push(Metric::new(
+            format!("run.accuracy.{}.error", c.name),
+            c.error,
+            Family::Error,
+        ));
+        out.push(Metric::new(
+            format!("run.accuracy.{}.scale", c.name),
+            c.scale,
             Family::Error,
         ));
     }
@@ -307,6 +325,11 @@ impl FileCheck {
     }
 }
 
+/// The accuracy and band verdicts of a baseline, `pass (band pass)`.
+fn verdicts(b: &Baseline) -> String {
+    format!("{} (band {})", b.verdict, b.band_verdict)
+}
+
 /// Compares measured metrics with a committed baseline.
 pub fn compare(baseline: &Baseline, now: &Baseline) -> FileCheck {
     let mut metrics = Vec::new();
@@ -331,7 +354,7 @@ pub fn compare(baseline: &Baseline, now: &Baseline) -> FileCheck {
         .collect();
     let outside: Vec<MetricCheck> = metrics.iter().filter(|m| !m.within).cloned().collect();
     let verdict =
-        (baseline.verdict != now.verdict).then(|| (baseline.verdict.clone(), now.verdict.clone()));
+        (verdicts(baseline) != verdicts(now)).then(|| (verdicts(baseline), verdicts(now)));
     let audit = (baseline.audit != now.audit).then(|| (baseline.audit.clone(), now.audit.clone()));
     let status = if outside.is_empty()
         && disappeared.is_empty()
@@ -652,7 +675,7 @@ fn diff(old: Option<&Baseline>, now: &Baseline) -> FileUpdate {
             });
         }
     }
-    let verdict = (old.verdict != now.verdict).then(|| (old.verdict.clone(), now.verdict.clone()));
+    let verdict = (verdicts(old) != verdicts(now)).then(|| (verdicts(old), verdicts(now)));
     let audit = (old.audit != now.audit).then(|| (old.audit.clone(), now.audit.clone()));
     let same_bands = old
         .metrics

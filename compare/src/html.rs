@@ -119,9 +119,11 @@ fn verdict_cell(r: &RunReport) -> String {
         Verdict::Fail => ("fail", "fail".to_string()),
         Verdict::Diverged => (
             "diverged",
-            r.divergence.as_ref().map_or("diverged".to_string(), |d| {
-                format!("diverged ({} at {})", d.side, d.when())
-            }),
+            r.divergence
+                .as_ref()
+                .map_or("diverged (a non-finite metric)".to_string(), |d| {
+                    format!("diverged ({} at {})", d.side, d.when())
+                }),
         ),
     };
     format!("<td class=\"{class}\">{}</td>", escape(&word))
@@ -134,7 +136,11 @@ fn num(v: Option<f64>) -> String {
 fn overview(h: &mut String, report: &Report) {
     h.push_str(
         "<h2 id=\"overview\">Overview</h2>\n<table>\n<tr><th>system</th><th>ex.</th><th>flavour</th>\
-         <th>verdict</th><th>max error</th><th>sie max error</th><th>energy drift</th>\
+         <th title=\"do the model and the second formulation describe the same physics \
+         (convergence)\">agreement</th><th title=\"per state component: error over the trust \
+         horizon / the component's scale, against the tolerance\">accuracy</th>\
+         <th>worst component: error / scale</th><th>tolerance</th>\
+         <th title=\"regression band of the overall state error (tolerances.state, SI)\">band</th><th>energy drift</th>\
          <th>constraint residual</th><th title=\"fitted convergence order of this flavour in \
          the system's modest sweep\">order</th><th>engine µs/step</th><th>derivation findings</th>\
          <th>audit flags</th></tr>\n",
@@ -150,18 +156,22 @@ fn overview(h: &mut String, report: &Report) {
             })
             .collect();
         let flags: Vec<&str> = r.audit.iter().map(|f| f.code).collect();
+        let (worst, tolerance) = crate::report::worst_component(&r.accuracy);
         let order = fitted_order(report, r.system, r.scenario.flavour)
             .map_or("—".to_string(), |slope| format!("{slope:.2}"));
         let _ = writeln!(
             h,
-            "<tr><td><a href=\"#{}\">{}</a></td><td>{}</td><td>{}</td>{}{}{}{}{}<td class=\"num\">{}</td><td class=\"num\">{:.2}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td><a href=\"#{}\">{}</a></td><td>{}</td><td>{}</td><td class=\"agreement\">{}</td>{}<td>{}</td><td>{}</td><td class=\"{}\">{}</td>{}{}<td class=\"num\">{}</td><td class=\"num\">{:.2}</td><td>{}</td><td>{}</td></tr>",
             anchor(r.system),
             escape(r.system),
             escape(r.exercise),
             escape(r.scenario.flavour),
+            crate::report::AGREEMENT_PENDING,
             verdict_cell(r),
-            num(Some(r.metrics.engine.error.max)),
-            num(Some(r.metrics.same_class.error.max)),
+            escape(&worst),
+            escape(&tolerance),
+            r.band_verdict.word(),
+            r.band_verdict.word(),
             num(r.metrics.engine.energy_drift.map(|d| d.max)),
             num(r.metrics.engine.constraint_residual_max),
             order,
@@ -352,6 +362,7 @@ fn run_section(h: &mut String, r: &RunReport) {
                 d.reason
             ))),
     );
+    accuracy_table(h, &r.accuracy);
     if !r.audit.is_empty() {
         h.push_str("<ul>\n");
         for f in &r.audit {
@@ -381,6 +392,44 @@ fn run_section(h: &mut String, r: &RunReport) {
         );
     }
     h.push_str("</div>\n");
+}
+
+/// The accuracy of a run per state component: error over the judged window, scale (and where
+/// it comes from) and tolerance, each with its unit.
+fn accuracy_table(h: &mut String, a: &crate::accuracy::Accuracy) {
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Accuracy over {}, tolerance {} × each component's scale{}.</p>\n\
+         <table><tr><th>component</th><th>error</th><th>scale</th><th>tolerance</th>\
+         <th>error / scale</th></tr>",
+        escape(&a.window.words()),
+        analytic::Num(a.relative_tolerance),
+        a.reason
+            .as_ref()
+            .map_or(String::new(), |r| escape(&format!("; diverged: {r}")))
+    );
+    for c in &a.components {
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td class=\"num\">{:.3e} {}</td><td class=\"num\">{:.3e} {} ({})</td>\
+             <td class=\"num\">{:.3e} {}</td><td class=\"num {}\">{:.2e}</td></tr>",
+            escape(&c.name),
+            c.error,
+            escape(&c.unit),
+            c.scale,
+            escape(&c.unit),
+            c.scale_from.words(),
+            c.tolerance,
+            escape(&c.unit),
+            if c.error <= c.tolerance {
+                "pass"
+            } else {
+                "fail"
+            },
+            c.relative
+        );
+    }
+    h.push_str("</table>\n");
 }
 
 /// One plot with its caption; `name` identifies it to the page's self-check.

@@ -339,13 +339,15 @@ pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
     out
 }
 
-const HEADER: [&str; 9] = [
+const HEADER: [&str; 11] = [
     "system",
     "ex.",
     "flavour",
-    "verdict",
-    "max err",
-    "sie max err",
+    "agreement",
+    "accuracy",
+    "worst component: error / scale",
+    "tolerance",
+    "band",
     "energy drift",
     "residual",
     "µs/step",
@@ -354,21 +356,56 @@ const HEADER: [&str; 9] = [
 fn verdict_word(r: &RunReport) -> String {
     match (r.verdict, &r.divergence) {
         (Verdict::Diverged, Some(d)) => format!("diverged ({} at {})", d.side, d.when()),
-        (v, _) => serde_json::to_value(v)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_string))
-            .unwrap_or_default(),
+        (Verdict::Diverged, None) => "diverged (a non-finite metric)".to_string(),
+        (v, _) => v.word().to_string(),
     }
 }
 
+/// The component whose error is the largest fraction of its tolerance, as `name: error unit /
+/// scale unit (from) = x %`, and its tolerance with its unit.
+pub fn worst_component(a: &crate::accuracy::Accuracy) -> (String, String) {
+    let worst = a
+        .components
+        .iter()
+        .filter(|c| c.relative.is_finite())
+        .max_by(|p, q| p.relative.total_cmp(&q.relative));
+    match worst {
+        None => ("—".to_string(), "—".to_string()),
+        Some(c) => (
+            format!(
+                "{}: {:.2e} / {:.2e} {} ({}) = {:.2} %",
+                c.name,
+                c.error,
+                c.scale,
+                c.unit,
+                c.scale_from.words(),
+                100.0 * c.relative
+            ),
+            format!(
+                "{:.2e} {} ({} %)",
+                c.tolerance,
+                c.unit,
+                analytic::Num(100.0 * a.relative_tolerance)
+            ),
+        ),
+    }
+}
+
+/// The agreement verdict's cell (issue 12 §1a): not measured by this build; the lead fills it
+/// from the `agreement` branch.
+pub const AGREEMENT_PENDING: &str = "—";
+
 fn row(r: &RunReport) -> Vec<String> {
+    let (worst, tolerance) = worst_component(&r.accuracy);
     vec![
         r.system.to_string(),
         r.exercise.to_string(),
         r.scenario.flavour.to_string(),
+        AGREEMENT_PENDING.to_string(),
         verdict_word(r),
-        sci(Some(r.metrics.engine.error.max)),
-        sci(Some(r.metrics.same_class.error.max)),
+        worst,
+        tolerance,
+        r.band_verdict.word().to_string(),
         sci(r.metrics.engine.energy_drift.map(|d| d.max)),
         sci(r.metrics.engine.constraint_residual_max),
         format!("{:.2}", r.timings.engine_us_per_step),
@@ -660,8 +697,12 @@ pub fn summary_markdown(report: &Report) -> String {
     let _ = writeln!(s, "# xval report\n");
     let _ = writeln!(
         s,
-        "{} — {} runs{}. Errors are engine vs converged reference (DOP853), max over time and \
-         state components, SI units; `sie` is semi-implicit Euler at the engine's substep; energy \
+        "{} — {} runs{}. Accuracy: per state component, the engine's error against the \
+         converged reference (DOP853), max over the trust horizon, divided by the component's \
+         scale (declared, or the reference's range over the run), against a tolerance of that \
+         fraction of the scale; the worst component is shown with its unit. `band` is the \
+         regression band of the overall state error (`tolerances.state`, SI). Agreement (model \
+         and second formulation describe the same physics) is `—` where not measured. Energy \
          drift is max |E(t) − E(0)| / energy scale.\n",
         report.generator,
         report.runs.len(),
@@ -721,7 +762,7 @@ pub fn summary_markdown(report: &Report) -> String {
         .filter(|r| !r.failures.is_empty())
         .collect();
     if !failed.is_empty() {
-        let _ = writeln!(s, "\n## Failures\n");
+        let _ = writeln!(s, "\n## Accuracy failures\n");
         for r in failed {
             let _ = writeln!(
                 s,

@@ -28,6 +28,7 @@ use analytic::{Kind, Method, Stepper, Tolerance};
 use rapier_scenes::{EngineSettings, Flavour};
 use serde::{Deserialize, Serialize};
 
+use crate::accuracy::AccuracyTracker;
 use crate::error::ScenarioError;
 use crate::report::{input_words, sci, table};
 use crate::run::{BLOW_UP, OrderedMap, RunOptions, run};
@@ -48,8 +49,12 @@ pub const FLAT: f64 = 0.3;
 /// reference 100× tighter) are not resolved.
 pub const FLOOR_MARGIN: f64 = 10.0;
 
-/// Errors above this fraction of `max(1, ‖x0‖∞)` are not small: the side does not track the
-/// model there, and such points are left out of the fit.
+/// Errors above this fraction of a component's scale (see [`crate::accuracy`]: declared, or
+/// the reference's range over the measured horizon) are not small: the side does not track
+/// the model there, and such points are left out of the fit. The fit itself runs on
+/// `max_i |e_i(T)| / s_i` ([`SweepPoint::error_final_scaled`]), so each component is judged
+/// against its own size: a dc-motor started at rest, whose current swings through ~170 A while
+/// its ω stays below 200 rad/s, is no longer measured against `max(1, ‖x0‖∞) = 1` (issue 12 §5).
 pub const SATURATION: f64 = 0.1;
 
 /// Fewest points an asymptotic range may have.
@@ -129,6 +134,10 @@ pub struct SweepPoint {
     pub h: f64,
     /// `max_i |x_i(T) − x_ref,i(T)|` at the horizon; `None` when the side diverged.
     pub error_final: Option<f64>,
+    /// `max_i |x_i(T) − x_ref,i(T)| / s_i`: the error at the horizon in each component's scale
+    /// ([`SweepReport::scales`]), what the order is fitted to; `None` when the side diverged.
+    #[serde(default)]
+    pub error_final_scaled: Option<f64>,
     /// Max over time of the same.
     pub error_max: Option<f64>,
     /// When the side diverged (non-finite, out of domain, blown up), s.
@@ -192,6 +201,11 @@ pub struct SweepReport {
     pub substeps: Vec<usize>,
     /// Errors below this are not resolved by the reference at the horizon.
     pub reference_floor: f64,
+    /// The same in each component's scale: the floor of the fit.
+    pub reference_floor_scaled: f64,
+    /// Each state component's scale `s_i` (its unit), from the reference at the scenario's dt
+    /// over the measured horizon (see [`crate::accuracy`]).
+    pub scales: Vec<f64>,
     /// The trust horizon of the scenario, from the run at the smallest `h` of the first
     /// flavour.
     pub trust: Option<TrustHorizon>,
@@ -233,6 +247,8 @@ pub struct SweepPlan {
     /// The scenario at the horizon the errors are measured at.
     measured: Scenario,
     measured_resolved: Resolved,
+    /// Each component's scale over the measured horizon.
+    scales: Vec<f64>,
     /// The scenario's horizon, when the trust horizon made the sweep measure earlier.
     horizon_requested: Option<f64>,
     units: Vec<SweepUnit>,
@@ -285,6 +301,9 @@ pub enum SweepOutput {
     },
     ReferenceFloor {
         error: f64,
+        /// The same in each component's scale.
+        #[serde(default)]
+        scaled: f64,
     },
     Trust {
         trust: TrustHorizon,
@@ -340,6 +359,7 @@ impl SweepPlan {
             measured.horizon = (0.5 * h).max(longest);
         }
         let measured_resolved = measured.resolve()?;
+        let scales = reference_scales(&measured_resolved);
         let horizon_requested = match trust_limit {
             Some(_) => Some(base.resolve()?.horizon),
             None => None,
@@ -379,6 +399,7 @@ impl SweepPlan {
             trust_limit,
             measured,
             measured_resolved,
+            scales,
             horizon_requested,
             units,
             ids,
@@ -456,6 +477,13 @@ impl shard::Plan for SweepPlan {
                         substeps,
                         h: dt / substeps as f64,
                         error_final: diverged.is_none().then_some(error.last),
+                        error_final_scaled: diverged.is_none().then(|| {
+                            error
+                                .components
+                                .iter()
+                                .zip(&self.scales)
+                                .fold(0.0f64, |m, (c, s)| m.max(c.last / s))
+                        }),
                         error_max: diverged.is_none().then_some(error.max),
                         diverged_at: diverged,
                     },
@@ -466,18 +494,24 @@ impl shard::Plan for SweepPlan {
                 }
             }
             SweepUnit::Harness { dt, substeps } => {
-                let (points, seconds) =
-                    harness_pass(&self.measured_resolved, dt, substeps, &self.spec.methods)?
-                        .into_iter()
-                        .unzip();
+                let (points, seconds) = harness_pass(
+                    &self.measured_resolved,
+                    dt,
+                    substeps,
+                    &self.spec.methods,
+                    &self.scales,
+                )?
+                .into_iter()
+                .unzip();
                 SweepOutput::Harness {
                     points,
                     timings: UnitTimings { points: seconds },
                 }
             }
-            SweepUnit::ReferenceFloor { dt } => SweepOutput::ReferenceFloor {
-                error: reference_error(&self.measured_resolved, dt),
-            },
+            SweepUnit::ReferenceFloor { dt } => {
+                let (error, scaled) = reference_error(&self.measured_resolved, dt, &self.scales);
+                SweepOutput::ReferenceFloor { error, scaled }
+            }
             SweepUnit::Trust { dt, substeps } => SweepOutput::Trust {
                 trust: self
                     .engine_run(&self.base, self.spec.flavours[0], dt, substeps)?
@@ -545,8 +579,11 @@ impl shard::Plan for SweepPlan {
                     harness.0.extend(points);
                     harness.1.extend(timings.points);
                 }
-                (SweepUnit::ReferenceFloor { .. }, SweepOutput::ReferenceFloor { error }) => {
-                    floor = Some(error);
+                (
+                    SweepUnit::ReferenceFloor { .. },
+                    SweepOutput::ReferenceFloor { error, scaled },
+                ) => {
+                    floor = Some((error, scaled));
                 }
                 (SweepUnit::Trust { .. }, SweepOutput::Trust { trust: t }) => trust = Some(t),
                 (unit, _) => {
@@ -564,8 +601,10 @@ impl shard::Plan for SweepPlan {
         let measured = &self.measured_resolved;
         let info = measured.model.info();
         // The plan always has a reference-floor unit, and assembly matched every unit above.
-        let reference_floor = FLOOR_MARGIN * floor.expect("a sweep plan has a floor unit");
-        let ceiling = SATURATION * norm(&measured.initial_state).max(1.0);
+        let (floor, floor_scaled) = floor.expect("a sweep plan has a floor unit");
+        let reference_floor = FLOOR_MARGIN * floor;
+        let reference_floor_scaled = FLOOR_MARGIN * floor_scaled;
+        let ceiling = SATURATION;
         let sides: Vec<(String, SideKind, Option<u32>)> = self
             .spec
             .flavours
@@ -584,9 +623,15 @@ impl shard::Plan for SweepPlan {
                 let curve: Vec<(f64, Option<f64>)> = points
                     .iter()
                     .filter(|p| p.side == side && p.kind == kind)
-                    .map(|p| (p.h, p.error_final))
+                    .map(|p| (p.h, p.error_final_scaled))
                     .collect();
-                converge(side, kind, expected, &curve, (reference_floor, ceiling))
+                converge(
+                    side,
+                    kind,
+                    expected,
+                    &curve,
+                    (reference_floor_scaled, ceiling),
+                )
             })
             .collect();
         let echo = crate::run::echo(measured);
@@ -605,6 +650,8 @@ impl shard::Plan for SweepPlan {
             dts: self.spec.dts.clone(),
             substeps: self.spec.substeps.clone(),
             reference_floor,
+            reference_floor_scaled,
+            scales: self.scales.clone(),
             trust,
             points,
             convergence,
@@ -764,9 +811,40 @@ pub fn trust_line(t: &TrustHorizon) -> String {
     }
 }
 
+/// Each state component's scale over `scenario`'s horizon at its own dt (the reference's
+/// range, or what [`crate::accuracy`] falls back to), or the declared one.
+fn reference_scales(scenario: &Resolved) -> Vec<f64> {
+    let model = &scenario.model;
+    let x0 = &scenario.initial_state;
+    let mut tracker = AccuracyTracker::new(x0);
+    let mut reference = model.reference(scenario.engine.dt, scenario.reference);
+    if reference.reset(0.0, x0).is_ok() {
+        let (mut u, mut x) = (vec![0.0; model.info().m()], vec![0.0; x0.len()]);
+        for k in 0..scenario.ticks {
+            scenario.sample_input(k as f64 * scenario.engine.dt, &mut u);
+            if reference.step(&u).is_err() {
+                break;
+            }
+            reference.state(&mut x);
+            tracker.observe_reference(&x);
+        }
+    }
+    tracker
+        .scales(model.info().states, scenario.reference)
+        .into_iter()
+        .map(|(s, _)| s)
+        .collect()
+}
+
+/// `max_i |a_i − b_i| / s_i`.
+fn scaled_diff(a: &[f64], b: &[f64], scales: &[f64]) -> f64 {
+    (0..a.len()).fold(0.0f64, |m, i| m.max((a[i] - b[i]).abs() / scales[i]))
+}
+
 /// The reference's own error at the horizon at step `dt`: against a reference 100× tighter
-/// (at least round-off, `ε·‖x(T)‖∞`). Where the tighter one fails, the tolerance itself.
-fn reference_error(scenario: &Resolved, dt: f64) -> f64 {
+/// (at least round-off, `ε·‖x(T)‖∞`). Where the tighter one fails, the tolerance itself. Both
+/// as `max_i |Δ_i|` and in each component's scale (`max_i |Δ_i| / s_i`).
+fn reference_error(scenario: &Resolved, dt: f64, scales: &[f64]) -> (f64, f64) {
     let tight = Tolerance {
         rtol: 1e-2 * scenario.reference.rtol,
         atol: 1e-2 * scenario.reference.atol,
@@ -781,6 +859,8 @@ fn reference_error(scenario: &Resolved, dt: f64) -> f64 {
         .reference
         .atol
         .max(scenario.reference.rtol * norm(x0));
+    let smallest = scales.iter().copied().fold(f64::INFINITY, f64::min);
+    let fallback = (fallback, fallback / smallest);
     if a.reset(0.0, x0).and_then(|()| b.reset(0.0, x0)).is_err() {
         return fallback;
     }
@@ -798,7 +878,12 @@ fn reference_error(scenario: &Resolved, dt: f64) -> f64 {
         .iter()
         .zip(&xb)
         .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
-    apart.max(f64::EPSILON * norm(&xb))
+    let round_off =
+        (0..xb.len()).fold(0.0f64, |m, i| m.max(f64::EPSILON * xb[i].abs() / scales[i]));
+    (
+        apart.max(f64::EPSILON * norm(&xb)),
+        scaled_diff(&xa, &xb, scales).max(round_off),
+    )
 }
 
 /// `‖x‖∞`.
@@ -853,6 +938,7 @@ fn harness_pass(
     dt: f64,
     substeps: usize,
     methods: &[Method],
+    scales: &[f64],
 ) -> Result<Vec<(SweepPoint, f64)>, ScenarioError> {
     let model = &scenario.model;
     let x0 = &scenario.initial_state;
@@ -869,6 +955,7 @@ fn harness_pass(
         x: Vec<f64>,
         max: f64,
         last: f64,
+        last_scaled: f64,
         diverged: Option<f64>,
         spent: f64,
     }
@@ -883,6 +970,7 @@ fn harness_pass(
                 x: vec![0.0; n],
                 max: 0.0,
                 last: 0.0,
+                last_scaled: 0.0,
                 diverged: None,
                 spent: 0.0,
             })
@@ -913,6 +1001,7 @@ fn harness_pass(
                     let e = max_abs_diff(&lane.x, &x_ref);
                     lane.max = lane.max.max(e);
                     lane.last = e;
+                    lane.last_scaled = scaled_diff(&lane.x, &x_ref, scales);
                 }
             }
         }
@@ -929,6 +1018,7 @@ fn harness_pass(
                     substeps,
                     h: dt / substeps as f64,
                     error_final: ok.then_some(l.last),
+                    error_final_scaled: ok.then_some(l.last_scaled),
                     error_max: ok.then_some(l.max),
                     diverged_at: l.diverged,
                 },
@@ -976,7 +1066,7 @@ pub fn converge(
             "every point diverged: no order".to_string()
         } else if smallest >= ceiling {
             format!(
-                "every error is at least {ceiling:.1e}: this side does not track the model at \
+                "every error is at least {ceiling:.1e} of a component's scale: this side does not track the model at \
                  these steps ({diverged} diverged)"
             )
         } else if usable.is_empty() && smallest <= floor {

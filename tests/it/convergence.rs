@@ -118,3 +118,28 @@ fn near_the_top_the_sweep_measures_inside_the_trust_horizon() {
     assert!((0.9..1.1).contains(&multibody.slope), "{multibody:?}");
     assert!(side(&r.convergence, "impulse").fit.is_none());
 }
+
+#[test]
+fn the_dc_motor_from_rest_gets_its_order_in_the_modest_sweep() {
+    // The dc-motor (§1.3) from x0 = (i, ω) = (0, 0) under 100 V: its current swings through
+    // ~170 A. Measured against max(1, ‖x0‖∞) = 1 every point saturated ("no order"); in each
+    // component's scale (its reference range) the engine and Euler curves are clean slope 1.
+    let base = compare::sweep::modest_base(&Scenario::default_for("dc-motor").unwrap());
+    assert_eq!(base.initial_state, vec![0.0, 0.0]);
+    let report = sweep(&base, &SweepSpec::modest(&base.resolve().unwrap())).unwrap();
+    assert!(report.scales[0] > 100.0, "i's scale {:?}", report.scales);
+    for name in [
+        "impulse",
+        "multibody",
+        "explicit-euler",
+        "semi-implicit-euler",
+    ] {
+        let c = side(&report.convergence, name);
+        let slope = c.fit.map(|f| f.slope);
+        assert!(
+            slope.is_some_and(|s| (0.8..1.2).contains(&s)),
+            "{name}: {slope:?}, {}",
+            c.finding
+        );
+    }
+}
