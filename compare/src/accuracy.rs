@@ -203,7 +203,8 @@ impl AccuracyTracker {
         let reason = diverged.or_else(|| non_finite(metrics, &components));
         let failures: Vec<String> = components
             .iter()
-            .filter(|c| !(c.error <= c.tolerance))
+            // A NaN error is a failure too (and the run diverged: see `non_finite`).
+            .filter(|c| c.error.is_nan() || c.error > c.tolerance)
             .map(|c| {
                 format!(
                     "{}: error {:.3e} {} > tolerance {:.3e} {} ({} × the {} {:.3e} {})",

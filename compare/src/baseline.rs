@@ -709,6 +709,8 @@ mod tests {
             flavour: "f".into(),
             generator: "test".into(),
             verdict: "pass".into(),
+            band_verdict: "pass".into(),
+            agreement: None,
             audit: vec![],
             metrics,
         }
