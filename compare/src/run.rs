@@ -537,7 +537,7 @@ pub fn run_with(
         metrics.trust.limits_run,
         divergence
             .as_ref()
-            .map(|d| format!("{} diverged at {}: {}", d.side, d.when(), d.reason)),
+            .map(|d| format!("{} at {}: {}", d.side, d.when(), d.reason)),
         &metrics,
     );
     let (band_verdict, band_failures) = judge(
