@@ -125,11 +125,9 @@ pub fn parse_params(items: &[String]) -> Result<Vec<(String, f64)>, Usage> {
     items
         .iter()
         .map(|item| {
-            let (name, value) = item
-                .split_once('=')
-                .ok_or_else(|| {
-                    Usage(format!("--param '{}': expected NAME=VALUE", shorten(item)))
-                })?;
+            let (name, value) = item.split_once('=').ok_or_else(|| {
+                Usage(format!("--param '{}': expected NAME=VALUE", shorten(item)))
+            })?;
             let text = value.trim();
             let value = text.parse::<f64>().map_err(|_| {
                 Usage(format!(

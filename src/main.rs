@@ -30,19 +30,20 @@ fn main() -> ExitCode {
     let cli = flags::parse();
     let cores = std::thread::available_parallelism().map_or(1, usize::from);
     let threads = std::env::var("RAYON_NUM_THREADS").ok();
-    let outcome = config::check_threads(threads.as_deref(), cores).and_then(|()| match cli.command {
-        Command::List { json } => list(json),
-        Command::Eval(args) => eval(&args),
-        Command::Run(args) => run(&args),
-        Command::Report(args) => report(&args),
-        Command::Sweep(args) => sweep(&args),
-        Command::Local(args) => local(&args),
-        Command::Front(args) => front(&args),
-        Command::Tune(args) => tune(&args),
-        Command::Baseline(args) => baseline(&args),
-        Command::Bench(args) => bench(&args),
-        Command::Merge(args) => merge(&args),
-    });
+    let outcome =
+        config::check_threads(threads.as_deref(), cores).and_then(|()| match cli.command {
+            Command::List { json } => list(json),
+            Command::Eval(args) => eval(&args),
+            Command::Run(args) => run(&args),
+            Command::Report(args) => report(&args),
+            Command::Sweep(args) => sweep(&args),
+            Command::Local(args) => local(&args),
+            Command::Front(args) => front(&args),
+            Command::Tune(args) => tune(&args),
+            Command::Baseline(args) => baseline(&args),
+            Command::Bench(args) => bench(&args),
+            Command::Merge(args) => merge(&args),
+        });
     match outcome {
         Ok(code) => code,
         Err(Usage(message)) => {
@@ -287,8 +288,7 @@ fn run(args: &RunArgs) -> Result<ExitCode, Usage> {
     let mut result = compare::run(&resolved, options)?;
     if let (Some(path), Some(tr)) = (&args.csv, result.trajectory.take()) {
         let csv = report::trajectory_csv(&result.scenario.states, &tr);
-        compare::files::write_atomically(path, &csv)
-            .map_err(|e| Usage(format!("--csv: {e}")))?;
+        compare::files::write_atomically(path, &csv).map_err(|e| Usage(format!("--csv: {e}")))?;
     }
     emit(&result, &args.output, || human_run(&result));
     let passed = result.verdict == Verdict::Pass;

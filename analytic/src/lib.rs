@@ -40,8 +40,8 @@ pub use error::{ModelError, StepError};
 pub use evaluate::{Evaluation, evaluate};
 pub use integrate::{FixedStep, Method};
 pub use model::{
-    Domain, DynModel, Erased, Kind, Model, ModelInfo, ModelSpec, ParamSpec, PlanarPath,
-    PARAM_SPAN, SamplingBox, StateDomain, Var, VariantSpec,
+    Domain, DynModel, Erased, Kind, Model, ModelInfo, ModelSpec, PARAM_SPAN, ParamSpec, PlanarPath,
+    SamplingBox, StateDomain, Var, VariantSpec,
 };
 pub use num::Num;
 pub use params::Params;

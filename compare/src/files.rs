@@ -152,10 +152,9 @@ pub fn prepare_dir(dir: &Path) -> Result<(), WriteError> {
 /// FIFO can be opened for writing; otherwise its directory is prepared ([`prepare_dir`]).
 pub fn check_output(path: &Path) -> Result<(), WriteError> {
     match fs::metadata(path) {
-        Ok(meta) if meta.is_dir() => Err(WriteError::new(
-            path,
-            io::Error::other("it is a directory"),
-        )),
+        Ok(meta) if meta.is_dir() => {
+            Err(WriteError::new(path, io::Error::other("it is a directory")))
+        }
         Ok(meta) if !meta.is_file() => {
             if meta.file_type().is_fifo() {
                 // Opening a FIFO blocks until a reader comes: it is written when the work is done.
@@ -268,12 +267,18 @@ pub fn replace_manifest(
     written: &[String],
 ) -> Result<(), WriteError> {
     let new: BTreeSet<&str> = written.iter().map(String::as_str).collect();
-    for stale in old.iter().filter(|n| !new.contains(n.as_str()) && is_inside(n)) {
+    for stale in old
+        .iter()
+        .filter(|n| !new.contains(n.as_str()) && is_inside(n))
+    {
         let path = dir.join(stale);
         if fs::symlink_metadata(&path).is_ok_and(|m| m.is_file()) {
             fs::remove_file(&path).map_err(|e| WriteError::new(&path, e))?;
             // Its directory, if that left it empty (`csv/`); a non-empty one stays.
-            if let Some(parent) = Path::new(stale).parent().filter(|p| !p.as_os_str().is_empty()) {
+            if let Some(parent) = Path::new(stale)
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+            {
                 let _ = fs::remove_dir(dir.join(parent));
             }
         }
@@ -304,13 +309,23 @@ mod tests {
         fs::write(dir.join("target.csv"), "old").unwrap();
         symlink("target.csv", dir.join("link.csv")).unwrap();
         write_atomically(&dir.join("link.csv"), "new").unwrap();
-        assert!(fs::symlink_metadata(dir.join("link.csv")).unwrap().file_type().is_symlink());
+        assert!(
+            fs::symlink_metadata(dir.join("link.csv"))
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
         assert_eq!(fs::read_to_string(dir.join("target.csv")).unwrap(), "new");
         // A dangling link creates its target.
         symlink("made.csv", dir.join("dangling.csv")).unwrap();
         write_atomically(&dir.join("dangling.csv"), "made").unwrap();
         assert_eq!(fs::read_to_string(dir.join("made.csv")).unwrap(), "made");
-        assert!(fs::symlink_metadata(dir.join("dangling.csv")).unwrap().file_type().is_symlink());
+        assert!(
+            fs::symlink_metadata(dir.join("dangling.csv"))
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
         let _ = fs::remove_dir_all(&dir);
     }
 
@@ -323,7 +338,12 @@ mod tests {
         if Path::new("/dev/full").exists() {
             let e = write_atomically(Path::new("/dev/full"), "x").unwrap_err();
             assert!(e.to_string().contains("/dev/full"), "{e}");
-            assert!(fs::symlink_metadata("/dev/full").unwrap().file_type().is_char_device());
+            assert!(
+                fs::symlink_metadata("/dev/full")
+                    .unwrap()
+                    .file_type()
+                    .is_char_device()
+            );
         }
     }
 
@@ -350,7 +370,11 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         names.sort();
-        assert_eq!(names.len(), 17, "no temporary or probe file left: {names:?}");
+        assert_eq!(
+            names.len(),
+            17,
+            "no temporary or probe file left: {names:?}"
+        );
         for t in 0..16 {
             assert_eq!(
                 fs::read_to_string(dir.join(format!("own-{t}.txt"))).unwrap(),
@@ -358,7 +382,10 @@ mod tests {
             );
         }
         let shared = fs::read_to_string(dir.join("shared.txt")).unwrap();
-        assert!(shared.ends_with(":49"), "a whole last write, not a mix: {shared}");
+        assert!(
+            shared.ends_with(":49"),
+            "a whole last write, not a mix: {shared}"
+        );
         let _ = fs::remove_dir_all(&dir);
     }
 
@@ -405,8 +432,14 @@ mod tests {
             .collect();
         replace_manifest(&dir, &old, &["index.html".to_string()]).unwrap();
         assert!(dir.join("index.html").exists());
-        assert!(!dir.join("csv").exists(), "the stale CSV and its empty directory");
-        assert!(dir.join("mine.txt").exists(), "a file xval did not write stays");
+        assert!(
+            !dir.join("csv").exists(),
+            "the stale CSV and its empty directory"
+        );
+        assert!(
+            dir.join("mine.txt").exists(),
+            "a file xval did not write stays"
+        );
         assert_eq!(
             read_manifest(&dir).unwrap().into_iter().collect::<Vec<_>>(),
             ["index.html"]

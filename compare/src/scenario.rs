@@ -120,11 +120,10 @@ impl Scenario {
         model.check_state(&self.initial_state)?;
         // A start beyond the blow-up bound would be reported as a blow-up at t = 0 (the bound
         // holds for continuous models; a discrete map's states may grow by design).
-        if let Some((k, &v)) = self
-            .initial_state
-            .iter()
-            .enumerate()
-            .find(|(_, v)| info.kind == analytic::Kind::Continuous && v.abs() > crate::run::BLOW_UP)
+        if let Some((k, &v)) =
+            self.initial_state.iter().enumerate().find(|(_, v)| {
+                info.kind == analytic::Kind::Continuous && v.abs() > crate::run::BLOW_UP
+            })
         {
             return Err(ScenarioError::field(
                 "initial_state",

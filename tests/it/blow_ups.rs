@@ -38,7 +38,7 @@ const BLOW_UPS: &[BlowUp] = &[
         ],
         "engine",
         at(61.0 / 60.0),
-        "qdot = ",
+        "(q = ",
     ),
     (
         "huge initial speed, Rapier multibody cart-pole",
@@ -52,7 +52,7 @@ const BLOW_UPS: &[BlowUp] = &[
         ],
         "engine",
         at(61.0 / 60.0),
-        "xdot = ",
+        "(x = ",
     ),
     (
         "huge step, Rapier explicit-force springs",

@@ -97,8 +97,10 @@ fn body_attribute<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
 /// The directory of this test's report and screenshot: `target/xval-browser-test/` (beside the
 /// real report, not in it).
 fn own_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"), PathBuf::from);
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
+        PathBuf::from,
+    );
     target.join("xval-browser-test")
 }
 

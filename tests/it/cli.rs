@@ -615,7 +615,14 @@ const BAD_INPUT: &[(&str, &[&str], &[&str])] = &[
     // No silent wrong result (issue 16 §3).
     (
         "conflicting flags",
-        &["run", "pendulum", "--joints", "impulse", "--flavour", "multibody"],
+        &[
+            "run",
+            "pendulum",
+            "--joints",
+            "impulse",
+            "--flavour",
+            "multibody",
+        ],
         &["--joints impulse", "--flavour multibody", "conflict"],
     ),
     (
@@ -691,7 +698,14 @@ const BAD_INPUT: &[(&str, &[&str], &[&str])] = &[
     ),
     (
         "a 130-character parameter name",
-        &["eval", "pendulum", "--state", "1,0", "--param", "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa=1"],
+        &[
+            "eval",
+            "pendulum",
+            "--state",
+            "1,0",
+            "--param",
+            "aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa=1",
+        ],
         &["unknown parameter", "characters)", "m, l, g"],
     ),
 ];
@@ -899,7 +913,11 @@ fn outputs_go_through_devices_and_symlinks() {
     use std::os::unix::fs::FileTypeExt;
     let args = ["run", "pendulum", "--t-end", "0.1", "--csv"];
     let out = xval(&[&args[..], &["/dev/null"]].concat());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let meta = std::fs::symlink_metadata("/dev/null").unwrap();
     assert!(meta.file_type().is_char_device(), "/dev/null was replaced");
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("csv-through-link");
@@ -908,8 +926,17 @@ fn outputs_go_through_devices_and_symlinks() {
     std::os::unix::fs::symlink("target.csv", dir.join("link.csv")).unwrap();
     let link = dir.join("link.csv");
     let out = xval(&[&args[..], &[link.to_str().unwrap()]].concat());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
     let csv = std::fs::read_to_string(dir.join("target.csv")).unwrap();
     assert!(csv.starts_with("t,"), "{csv}");
     let _ = std::fs::remove_dir_all(&dir);
@@ -924,8 +951,15 @@ fn baseline_from_another_directory_finds_the_workspace() {
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
-    let wanted = format!("baselines in {}/tests/baselines", env!("CARGO_MANIFEST_DIR"));
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let wanted = format!(
+        "baselines in {}/tests/baselines",
+        env!("CARGO_MANIFEST_DIR")
+    );
     assert!(stdout.starts_with(&wanted), "{stdout}");
     assert!(!stdout.contains("MISSING"), "{stdout}");
 }
