@@ -330,21 +330,23 @@ mod tests {
     }
 
     #[test]
-    fn a_device_is_written_to_never_replaced() {
-        write_atomically(Path::new("/dev/null"), "gone").unwrap();
-        let meta = fs::symlink_metadata("/dev/null").unwrap();
-        assert!(meta.file_type().is_char_device(), "/dev/null was replaced");
-        // /dev/full refuses the bytes: an error, and the device stays.
-        if Path::new("/dev/full").exists() {
-            let e = write_atomically(Path::new("/dev/full"), "x").unwrap_err();
-            assert!(e.to_string().contains("/dev/full"), "{e}");
-            assert!(
-                fs::symlink_metadata("/dev/full")
-                    .unwrap()
-                    .file_type()
-                    .is_char_device()
-            );
-        }
+    fn a_fifo_is_written_to_never_replaced() {
+        // A FIFO of its own, not /dev/null: were this guard broken, the test must not replace
+        // a device of the machine it runs on (as root it could).
+        let dir = scratch("fifo");
+        let fifo = dir.join("pipe");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read_to_string(fifo).unwrap())
+        };
+        write_atomically(&fifo, "through the pipe").unwrap();
+        let kind = fs::symlink_metadata(&fifo).unwrap().file_type();
+        // Checked before joining the reader: a replaced FIFO would leave it blocked.
+        assert!(kind.is_fifo(), "the FIFO was replaced by a regular file");
+        assert_eq!(reader.join().unwrap(), "through the pipe");
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]

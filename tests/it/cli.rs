@@ -906,23 +906,32 @@ fn one_step_is_singular() {
     assert!(!text.contains("1 steps"), "{text}");
 }
 
-/// `--csv` into a device writes into it, and through a symlink to its target: neither is
-/// replaced by a regular file.
+/// `--csv` into a FIFO writes into it, and through a symlink to its target: neither is
+/// replaced by a regular file. (A FIFO of the test's own, not /dev/null: a regression must not
+/// replace a device of the machine.)
 #[test]
-fn outputs_go_through_devices_and_symlinks() {
+fn outputs_go_through_fifos_and_symlinks() {
     use std::os::unix::fs::FileTypeExt;
     let args = ["run", "pendulum", "--t-end", "0.1", "--csv"];
-    let out = xval(&[&args[..], &["/dev/null"]].concat());
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("csv-through-link");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("pipe.csv");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    let out = xval(&[&args[..], &[fifo.to_str().unwrap()]].concat());
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let meta = std::fs::symlink_metadata("/dev/null").unwrap();
-    assert!(meta.file_type().is_char_device(), "/dev/null was replaced");
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("csv-through-link");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let kind = std::fs::symlink_metadata(&fifo).unwrap().file_type();
+    assert!(kind.is_fifo(), "the FIFO was replaced");
+    assert!(reader.join().unwrap().starts_with("t,"));
     std::os::unix::fs::symlink("target.csv", dir.join("link.csv")).unwrap();
     let link = dir.join("link.csv");
     let out = xval(&[&args[..], &[link.to_str().unwrap()]].concat());
