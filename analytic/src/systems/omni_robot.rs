@@ -270,9 +270,10 @@ mod tests {
 
     #[test]
     fn subnormal_a_is_refused_naming_a() {
+        // Refused by its physical range (10^±12 × the default) before the model sees it.
         let mut p = Params::defaults(&OmniRobot::INFO);
-        p.set("a", 1e-320).unwrap();
-        let e = OmniRobot::new(&p, 0).unwrap_err().to_string();
-        assert!(e.contains("parameter a") && e.contains("singular"), "{e}");
+        let e = p.set("a", 1e-320).unwrap_err().to_string();
+        assert!(e.contains("parameter a") && e.contains("physical range"), "{e}");
+        assert!(e.contains("singular"), "the parameter's doc says why: {e}");
     }
 }
