@@ -273,7 +273,10 @@ mod tests {
         // Refused by its physical range (10^±12 × the default) before the model sees it.
         let mut p = Params::defaults(&OmniRobot::INFO);
         let e = p.set("a", 1e-320).unwrap_err().to_string();
-        assert!(e.contains("parameter a") && e.contains("physical range"), "{e}");
+        assert!(
+            e.contains("parameter a") && e.contains("physical range"),
+            "{e}"
+        );
         assert!(e.contains("singular"), "the parameter's doc says why: {e}");
     }
 }
