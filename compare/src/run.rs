@@ -14,7 +14,7 @@ use crate::error::ScenarioError;
 use crate::metrics::{Drift, DriftAccumulator, ErrorAccumulator, ErrorMetrics, MaxAccumulator};
 use crate::scenario::Resolved;
 use crate::stats::max_abs_diff;
-use crate::trust::{Growth, TrustHorizon, TrustTracker};
+use crate::trust::{Growth, TrustHorizon, TrustTracker, TwinMethod};
 
 /// The same-class harness integrator: semi-implicit Euler at the engine's *substep*
 /// `h = dt / substeps` — one Rapier step is that many substeps of semi-implicit Euler — so the
@@ -166,7 +166,7 @@ pub struct Timings {
     pub reference: f64,
     pub analytic: f64,
     pub metrics: f64,
-    /// The twin reference that measures perturbation growth (see [`crate::trust`]).
+    /// The perturbation that measures growth (the variational equation, see [`crate::trust`]).
     pub twin: f64,
     pub total: f64,
     /// `total`'s stretch on the wall clock (what a preemption or a busy core adds shows here).
@@ -338,6 +338,27 @@ pub fn run_with(
     engine: Box<dyn Stepper>,
     options: RunOptions,
 ) -> Result<RunReport, ScenarioError> {
+    run_with_twin(scenario, engine, options, TwinMethod::default())
+}
+
+/// [`run`] with the trust horizon's perturbation carried by `twin` (the full twin is kept to
+/// check the variational equation against: `tests/it/trust.rs`).
+pub fn run_twin(
+    scenario: &Resolved,
+    options: RunOptions,
+    twin: TwinMethod,
+) -> Result<RunReport, ScenarioError> {
+    let engine = (scenario.flavour.build)(&scenario.params, &scenario.engine)?;
+    run_with_twin(scenario, engine, options, twin)
+}
+
+/// [`run_with`] with the trust horizon's perturbation carried by `twin`.
+pub fn run_with_twin(
+    scenario: &Resolved,
+    engine: Box<dyn Stepper>,
+    options: RunOptions,
+    twin: TwinMethod,
+) -> Result<RunReport, ScenarioError> {
     let started = Instant::now();
     let started_cpu = ThreadTime::now();
     let info = scenario.model.info();
@@ -363,12 +384,13 @@ pub fn run_with(
         kind,
     )
     .map_err(start_error)?;
-    let mut trust = TrustTracker::new(
+    let mut trust = TrustTracker::with_method(
         model.as_ref(),
-        model.reference(dt, scenario.reference),
+        dt,
         x0,
         scenario.tolerances.state,
         scenario.reference,
+        twin,
     );
     let mut twin_time = Duration::ZERO;
     let mut apart = 0.0f64;

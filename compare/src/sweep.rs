@@ -642,7 +642,7 @@ fn trust_limit(scenario: &Resolved) -> Result<Option<f64>, ScenarioError> {
         .map_err(|e| ScenarioError::field("initial_state", format!("{x0:?}"), e.to_string()))?;
     let mut tracker = TrustTracker::new(
         model.as_ref(),
-        model.reference(dt, scenario.reference),
+        dt,
         x0,
         scenario.tolerances.state,
         scenario.reference,

@@ -4,10 +4,19 @@
 //! Along a trajectory of an unstable model, any difference between two computations — the
 //! engine's discretisation error, the reference's own tolerance, round-off — grows like a
 //! perturbation of the model: `δ(t) ≈ δ(0)·e^{G(t)}`, where `G(t) = ∫ λ(s) ds` is the
-//! cumulative log-growth of the leading perturbation. The harness measures `G` with a *twin*:
-//! a second converged reference started a tiny distance away and pulled back to that distance
-//! whenever it has grown or shrunk by [`RENORMALISE`] (Benettin's method), the growth factors
-//! summed. The finite-time Lyapunov exponent over `[0, t]` is `λ = G(t)/t`.
+//! cumulative log-growth of the leading perturbation. The harness measures `G` by carrying a
+//! perturbation `δ` along the reference and renormalising it (Benettin's method), the growth
+//! factors summed. The finite-time Lyapunov exponent over `[0, t]` is `λ = G(t)/t`.
+//!
+//! For a continuous model `δ` obeys the variational equation `δ̇ = J(x_ref(t), u)·δ`
+//! ([`TwinMethod::Variational`]): each tick takes one trapezoidal step with the Jacobians at
+//! the reference's states at both ends of the tick, each a finite difference of `f` (relative
+//! step [`TWIN_SEPARATION`]). That costs `n + 1` evaluations of `f` a tick and an `n × n`
+//! solve: 0.3–3 µs a tick, 2–5 % of a run's cost (`xval bench`'s twin column); the earlier *full twin* ([`TwinMethod::FullTwin`]: a second
+//! converged reference started a tiny distance away, pulled back whenever it had grown or shrunk
+//! by [`RENORMALISE`]) cost a second DOP853, 10–18 % of a run (issue 17). Both give the same
+//! horizons within 5 % on every registered system (`tests/it/trust.rs`). A discrete map's
+//! perturbation is the full twin still: there a twin is one evaluation of the map a tick.
 //!
 //! The reference itself is uncertain by its tolerance, `δ0 = max(atol, rtol·‖x0‖∞)`; after
 //! the **trust horizon** `t* = ln(tol/δ0)/λ` (λ over `[0, t*]`, i.e. the first `t` with
@@ -34,6 +43,18 @@ pub const TWIN_SEPARATION: f64 = 1e-8;
 /// The twin is pulled back to [`TWIN_SEPARATION`] when its separation has grown or shrunk by
 /// this factor, so that it stays linear and above round-off.
 pub const RENORMALISE: f64 = 1e3;
+
+/// How a run carries the perturbation that measures `G(t)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TwinMethod {
+    /// The variational equation along the reference (a continuous model; a discrete map
+    /// uses the full twin, one evaluation of the map a tick).
+    #[default]
+    Variational,
+    /// A second converged reference from a perturbed state (the method before issue 17, kept
+    /// to check the variational one against).
+    FullTwin,
+}
 
 /// A seed within this many ulps of the state is round-off.
 pub const ROUND_OFF_ULPS: f64 = 1e3;
@@ -152,6 +173,236 @@ pub struct TrustHorizon {
     /// Why the twin could not be tracked (it left the model's domain, vanished, blew up).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub unavailable: Option<String>,
+}
+
+/// The tangent perturbation along the reference (see [`TwinMethod::Variational`]).
+struct Tangent {
+    model: Box<dyn DynModel>,
+    /// `δ`, renormalised to `‖δ‖∞ = 1` after every tick.
+    delta: Vec<f64>,
+    /// Finite-difference step of each state, `TWIN_SEPARATION·max(1, |x0_i|)` (at least; see
+    /// [`Tangent::jacobian`]).
+    eps: Vec<f64>,
+    /// The reference at the start of the tick, and the Jacobian there (row-major).
+    x_prev: Vec<f64>,
+    j_prev: Vec<f64>,
+    /// The first tick's input (`None` before it).
+    u_prev: Option<Vec<f64>>,
+    t_prev: f64,
+    log_growth: f64,
+    failed: Option<String>,
+    /// Scratch: `f` at the base point and a probe, the probe state, the Jacobian at the end of
+    /// the tick, and the right-hand side.
+    fx: Vec<f64>,
+    fp: Vec<f64>,
+    probe: Vec<f64>,
+    j_next: Vec<f64>,
+    a: Vec<f64>,
+    rhs: Vec<f64>,
+}
+
+impl Tangent {
+    fn new(model: &dyn DynModel, x0: &[f64]) -> Self {
+        let n = x0.len();
+        let failed = model
+            .check_state(x0)
+            .err()
+            .map(|e| format!("the initial state leaves the model's domain: {e}"));
+        Tangent {
+            model: model.clone_box(),
+            delta: vec![1.0; n],
+            eps: x0.iter().map(|v| TWIN_SEPARATION * v.abs().max(1.0)).collect(),
+            x_prev: x0.to_vec(),
+            j_prev: vec![0.0; n * n],
+            u_prev: None,
+            t_prev: 0.0,
+            log_growth: 0.0,
+            failed,
+            fx: vec![0.0; n],
+            fp: vec![0.0; n],
+            probe: vec![0.0; n],
+            j_next: vec![0.0; n * n],
+            a: vec![0.0; n * n],
+            rhs: vec![0.0; n],
+        }
+    }
+
+    /// The Jacobian `∂f/∂x` at `(t, x, u)` into `out` (row-major), column by column: a forward
+    /// difference of step `max(eps_i, TWIN_SEPARATION·|x_i|)`, or a backward one where the
+    /// forward point leaves the model's domain (a non-finite `f`). Returns false when neither
+    /// is finite.
+    fn jacobian(&mut self, t: f64, x: &[f64], u: &[f64], which: Which) -> bool {
+        let n = x.len();
+        self.model.f(t, x, u, &mut self.fx);
+        let out = match which {
+            Which::Prev => &mut self.j_prev,
+            Which::Next => &mut self.j_next,
+        };
+        for c in 0..n {
+            let h = self.eps[c].max(TWIN_SEPARATION * x[c].abs());
+            let mut done = false;
+            for sign in [1.0, -1.0] {
+                self.probe.copy_from_slice(x);
+                self.probe[c] += sign * h;
+                self.model.f(t, &self.probe, u, &mut self.fp);
+                if self.fp.iter().all(|v| v.is_finite()) {
+                    for r in 0..n {
+                        out[r * n + c] = sign * (self.fp[r] - self.fx[r]) / h;
+                    }
+                    done = true;
+                    break;
+                }
+            }
+            if !done {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// Carries `δ` over the tick ending at `t`, with input `u`, to the reference state `x_ref`:
+    /// one trapezoidal step `(I − h/2·J₁)·δ₁ = (I + h/2·J₀)·δ₀` with the Jacobians at the
+    /// reference's states at both ends of the tick. The trapezoidal rule is A-stable (a stiff
+    /// stable mode — an RLC circuit's or a motor's electrical one — decays at any tick, where
+    /// an explicit step would need substeps) and second order: for the chapter's ticks,
+    /// `h·|λ| ≤ 0.05`, its growth rate is the exact one to `(hλ)²/12 ≤ 2e-4`.
+    fn step(&mut self, t: f64, u: &[f64], x_ref: &[f64]) {
+        if self.failed.is_some() {
+            return;
+        }
+        let n = x_ref.len();
+        let (t0, h) = (self.t_prev, t - self.t_prev);
+        // The Jacobian at the start of the tick is the one computed at the end of the last
+        // (under the last tick's input: for the chapter's models u enters f additively or
+        // smoothly, and a change of u changes ∂f/∂x by O(Δu), once a tick), except on the first.
+        if self.u_prev.is_none() {
+            let x_prev = std::mem::take(&mut self.x_prev);
+            let ok = self.jacobian(t0, &x_prev, u, Which::Prev);
+            self.x_prev = x_prev;
+            if !ok {
+                self.failed = Some(format!(
+                    "f is not finite on either side of the reference at t = {} s",
+                    analytic::Num(t0)
+                ));
+                return;
+            }
+            self.u_prev = Some(u.to_vec());
+        }
+        if !self.jacobian(t, x_ref, u, Which::Next) {
+            self.failed = Some(format!(
+                "f is not finite on either side of the reference at t = {} s",
+                analytic::Num(t)
+            ));
+            return;
+        }
+        // rhs = (I + h/2·J₀)·δ₀; j_next becomes I − h/2·J₁.
+        for r in 0..n {
+            let row = &self.j_prev[r * n..(r + 1) * n];
+            let jd: f64 = row.iter().zip(&self.delta).map(|(a, d)| a * d).sum();
+            self.rhs[r] = self.delta[r] + 0.5 * h * jd;
+        }
+        self.a.copy_from_slice(&self.j_next);
+        for (i, v) in self.a.iter_mut().enumerate() {
+            *v = if i / n == i % n { 1.0 } else { 0.0 } - 0.5 * h * *v;
+        }
+        if !solve(&mut self.a, &mut self.rhs, n) {
+            self.failed = Some(format!(
+                "I − h/2·J is singular at t = {} s",
+                analytic::Num(t)
+            ));
+            return;
+        }
+        let size = norm(&self.rhs);
+        if !size.is_finite() {
+            self.failed = Some(format!(
+                "the perturbation became {} at t = {} s",
+                analytic::Num(size),
+                analytic::Num(t)
+            ));
+            return;
+        }
+        if size == 0.0 {
+            self.failed = Some(format!(
+                "the perturbation vanished at t = {} s",
+                analytic::Num(t)
+            ));
+            return;
+        }
+        self.log_growth += size.ln();
+        for (d, v) in self.delta.iter_mut().zip(&self.rhs) {
+            *d = v / size;
+        }
+        self.t_prev = t;
+        self.x_prev.copy_from_slice(x_ref);
+        std::mem::swap(&mut self.j_prev, &mut self.j_next);
+    }
+}
+
+/// Which Jacobian of a [`Tangent`] to fill.
+#[derive(Clone, Copy)]
+enum Which {
+    Prev,
+    Next,
+}
+
+/// Solves `a·x = b` in place (`b` becomes `x`; `a`, row-major `n × n`, is overwritten) by
+/// Gaussian elimination with partial pivoting. False when `a` is singular.
+fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
+            .unwrap_or(k);
+        if a[p * n + k] == 0.0 || !a[p * n + k].is_finite() {
+            return false;
+        }
+        if p != k {
+            for c in 0..n {
+                a.swap(k * n + c, p * n + c);
+            }
+            b.swap(k, p);
+        }
+        for i in k + 1..n {
+            let l = a[i * n + k] / a[k * n + k];
+            for c in k..n {
+                a[i * n + c] -= l * a[k * n + c];
+            }
+            b[i] -= l * b[k];
+        }
+    }
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|c| a[k * n + c] * b[c]).sum();
+        b[k] = (b[k] - s) / a[k * n + k];
+    }
+    true
+}
+
+/// The perturbation a tracker carries.
+enum Perturbation {
+    Full(Twin),
+    Tangent(Box<Tangent>),
+}
+
+impl Perturbation {
+    fn step(&mut self, t: f64, u: &[f64], x_ref: &[f64]) {
+        match self {
+            Perturbation::Full(twin) => twin.step(t, u, x_ref),
+            Perturbation::Tangent(tangent) => tangent.step(t, u, x_ref),
+        }
+    }
+
+    fn log_growth(&self) -> f64 {
+        match self {
+            Perturbation::Full(twin) => twin.log_growth,
+            Perturbation::Tangent(tangent) => tangent.log_growth,
+        }
+    }
+
+    fn failed(&self) -> Option<&String> {
+        match self {
+            Perturbation::Full(twin) => twin.failed.as_ref(),
+            Perturbation::Tangent(tangent) => tangent.failed.as_ref(),
+        }
+    }
 }
 
 /// The renormalised twin of the reference.
@@ -306,7 +557,7 @@ impl GrowthFit {
 /// Streams the twin, the judged window and the growth of the engine's and the same-class
 /// integrator's errors through a run.
 pub struct TrustTracker {
-    twin: Twin,
+    twin: Perturbation,
     delta0: f64,
     /// `ROUND_OFF_ULPS·ε·max(1, ‖x0‖∞)`.
     round_off: f64,
@@ -324,18 +575,36 @@ pub struct TrustTracker {
 }
 
 impl TrustTracker {
-    /// A tracker whose twin is `stepper` (a converged reference of `model`), for a run from
-    /// `x0` judged against the state `tolerance`, with the reference at `rtol`, `atol`.
+    /// A tracker for a run of `model` from `x0` at tick `dt`, judged against the state
+    /// `tolerance`, with the reference at `rtol`, `atol` ([`TwinMethod::Variational`]).
     pub fn new(
         model: &dyn DynModel,
-        stepper: Box<dyn Stepper>,
+        dt: f64,
         x0: &[f64],
         tolerance: f64,
         reference: analytic::Tolerance,
     ) -> Self {
+        Self::with_method(model, dt, x0, tolerance, reference, TwinMethod::default())
+    }
+
+    /// [`TrustTracker::new`] with the perturbation carried by `method`.
+    pub fn with_method(
+        model: &dyn DynModel,
+        dt: f64,
+        x0: &[f64],
+        tolerance: f64,
+        reference: analytic::Tolerance,
+        method: TwinMethod,
+    ) -> Self {
         let scale = norm(x0);
+        let full = method == TwinMethod::FullTwin || model.info().kind == analytic::Kind::Discrete;
+        let twin = if full {
+            Perturbation::Full(Twin::new(model, model.reference(dt, reference), x0))
+        } else {
+            Perturbation::Tangent(Box::new(Tangent::new(model, x0)))
+        };
         TrustTracker {
-            twin: Twin::new(model, stepper, x0),
+            twin,
             delta0: reference.atol.max(reference.rtol * scale),
             round_off: ROUND_OFF_ULPS * f64::EPSILON * scale.max(1.0),
             tolerance,
@@ -356,21 +625,21 @@ impl TrustTracker {
     pub fn observe(&mut self, t: f64, u: &[f64], x_ref: &[f64], engine: f64, same_class: f64) {
         self.twin.step(t, u, x_ref);
         self.t = t;
-        let g = self.twin.log_growth;
+        let g = self.twin.log_growth();
         if self.horizon.is_none() {
             if engine > self.judged_max {
                 self.judged_max = engine;
                 self.judged_t = t;
             }
             self.judged_same_class = self.judged_same_class.max(same_class);
-            if self.twin.failed.is_none() && self.delta0 * g.exp() >= self.tolerance {
+            if self.twin.failed().is_none() && self.delta0 * g.exp() >= self.tolerance {
                 self.horizon = Some((t, g));
             }
         }
         if engine > self.tolerance && self.exceeded_at.is_none() {
             self.exceeded_at = Some(t);
         }
-        if self.twin.failed.is_none() {
+        if self.twin.failed().is_none() {
             let (floor, sat) = (self.delta0, self.saturation);
             self.engine.observe(g, engine, Some(same_class), floor, sat);
             self.same_class.observe(g, same_class, None, floor, sat);
@@ -384,8 +653,8 @@ impl TrustTracker {
 
     /// The trust horizon of the run so far.
     pub fn finish(&self) -> TrustHorizon {
-        let failed = self.twin.failed.clone();
-        let (window, g_window) = self.horizon.unwrap_or((self.t, self.twin.log_growth));
+        let failed = self.twin.failed().cloned();
+        let (window, g_window) = self.horizon.unwrap_or((self.t, self.twin.log_growth()));
         let lambda = (failed.is_none() && window > 0.0).then(|| g_window / window);
         let horizon = lambda
             .filter(|&l| l > 0.0)
@@ -400,7 +669,7 @@ impl TrustTracker {
             horizon,
             limits_run: self.horizon.is_some(),
             amplification: if failed.is_none() {
-                self.twin.log_growth.exp().min(f64::MAX)
+                self.twin.log_growth().exp().min(f64::MAX)
             } else {
                 1.0
             },
