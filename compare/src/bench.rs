@@ -263,7 +263,13 @@ mod tests {
             let t = r.timings;
             // The parts are those of one run: together they never exceed its total.
             let parts = t.engine + t.reference + t.analytic + t.metrics + t.twin;
-            assert!(parts <= t.total, "{} ({}): {parts} > {}", r.system, r.flavour, t.total);
+            assert!(
+                parts <= t.total,
+                "{} ({}): {parts} > {}",
+                r.system,
+                r.flavour,
+                t.total
+            );
             let harness = t.total - t.engine - t.analytic - t.reference - t.twin;
             let ns = 1e9 * harness / r.ticks as f64;
             assert!((r.harness_ns_per_tick - ns).abs() <= 1e-9 * ns.abs().max(1.0));

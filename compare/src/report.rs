@@ -133,6 +133,16 @@ enum Done {
 }
 
 impl Piece<'_> {
+    /// The section of `timings.json`'s budget the piece counts in.
+    fn section(&self) -> &'static str {
+        match self {
+            Piece::Run(_) => "runs",
+            Piece::Science(_) => "sweeps, one-step errors, fronts",
+            Piece::Checks(_) => "formula checks",
+            Piece::Study(..) => "studies",
+        }
+    }
+
     /// What the progress bar and `timings.json` call it.
     fn label(&self) -> String {
         match self {
@@ -196,7 +206,78 @@ impl Piece<'_> {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PieceTiming {
     pub piece: String,
+    /// Its section of the budget (`runs`, `studies`, …).
+    pub section: &'static str,
     pub seconds: f64,
+}
+
+/// One section of a report's time budget (in `timings.json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SectionBudget {
+    pub section: &'static str,
+    pub pieces: usize,
+    /// Wall-clock seconds summed over its pieces (on whichever thread ran each).
+    pub seconds: f64,
+    /// Of the work summed over every section.
+    pub share: f64,
+}
+
+/// The time budget of a report: each section's work, and the longest single piece (which
+/// bounds the wall time however many threads there are).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Budget {
+    /// Seconds of work summed over every piece and the rendering.
+    pub work: f64,
+    pub sections: Vec<SectionBudget>,
+    pub longest_piece: Option<PieceTiming>,
+    /// The longest piece's seconds over `work`.
+    pub longest_share: f64,
+}
+
+impl Budget {
+    /// The budget of `build`'s pieces plus `rendering` seconds (writing the files).
+    pub fn of(build: &BuildTimings, rendering: f64) -> Budget {
+        let mut sections: Vec<SectionBudget> = Vec::new();
+        for p in &build.pieces {
+            match sections.iter_mut().find(|s| s.section == p.section) {
+                Some(s) => {
+                    s.pieces += 1;
+                    s.seconds += p.seconds;
+                }
+                None => sections.push(SectionBudget {
+                    section: p.section,
+                    pieces: 1,
+                    seconds: p.seconds,
+                    share: 0.0,
+                }),
+            }
+        }
+        sections.push(SectionBudget {
+            section: "rendering",
+            pieces: 1,
+            seconds: rendering,
+            share: 0.0,
+        });
+        let work: f64 = sections.iter().map(|s| s.seconds).sum();
+        for s in &mut sections {
+            s.share = if work > 0.0 { s.seconds / work } else { 0.0 };
+        }
+        let longest_piece = build
+            .pieces
+            .iter()
+            .max_by(|a, b| a.seconds.total_cmp(&b.seconds))
+            .cloned();
+        let longest_share = match &longest_piece {
+            Some(p) if work > 0.0 => p.seconds / work,
+            _ => 0.0,
+        };
+        Budget {
+            work,
+            sections,
+            longest_piece,
+            longest_share,
+        }
+    }
 }
 
 /// Wall-clock figures of building a report.
@@ -268,6 +349,7 @@ pub fn build(
         let (done, seconds) = outcome?;
         report.timings.pieces.push(PieceTiming {
             piece: piece.label(),
+            section: piece.section(),
             seconds,
         });
         match done {
@@ -755,6 +837,8 @@ struct TimingsFile<'a> {
     schema_version: u32,
     runs: Vec<RunTimings<'a>>,
     build: &'a BuildTimings,
+    /// Work per section and the longest piece (see [`Budget`]).
+    budget: Budget,
 }
 
 #[derive(Debug, Serialize)]
@@ -842,7 +926,12 @@ pub fn write(report: &Report, dir: &Path, csv: bool) -> Result<Vec<PathBuf>, Wri
         path: dir.to_path_buf(),
         source,
     })?;
+    let rendering_started = Instant::now();
     let value = json(report);
+    let html = crate::html::render(report);
+    let summary = summary_markdown(report);
+    let report_json = pretty(&value);
+    let rendering = rendering_started.elapsed().as_secs_f64();
     let timings = TimingsFile {
         schema_version: SCHEMA_VERSION,
         runs: report
@@ -855,12 +944,13 @@ pub fn write(report: &Report, dir: &Path, csv: bool) -> Result<Vec<PathBuf>, Wri
             })
             .collect(),
         build: &report.timings,
+        budget: Budget::of(&report.timings, rendering),
     };
     let mut files = vec![
-        ("index.html".to_string(), crate::html::render(report)),
-        ("report.json".to_string(), pretty(&value)),
+        ("index.html".to_string(), html),
+        ("report.json".to_string(), report_json),
         ("timings.json".to_string(), pretty(&timings)),
-        ("summary.md".to_string(), summary_markdown(report)),
+        ("summary.md".to_string(), summary),
     ];
     if csv {
         fs::create_dir_all(dir.join("csv")).map_err(|source| WriteError {

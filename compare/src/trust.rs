@@ -211,7 +211,10 @@ impl Tangent {
         Tangent {
             model: model.clone_box(),
             delta: vec![1.0; n],
-            eps: x0.iter().map(|v| TWIN_SEPARATION * v.abs().max(1.0)).collect(),
+            eps: x0
+                .iter()
+                .map(|v| TWIN_SEPARATION * v.abs().max(1.0))
+                .collect(),
             x_prev: x0.to_vec(),
             j_prev: vec![0.0; n * n],
             u_prev: None,

@@ -32,8 +32,9 @@ fn the_swinging_pendulum_is_judged_over_the_whole_run() {
 
 #[test]
 fn near_the_top_the_horizon_limits_the_run() {
-    // From 6.5e-7 rad below the top (`xval run pendulum --state 3.141592,0 --json`): λ = 1.75
-    // 1/s over the trusted window, ln(0.25/1e-12)/λ = 14.4 s < 20 s. The multibody (symplectic)
+    // From 6.5e-7 rad below the top (`xval run pendulum --state 3.141592,0 --json`): λ = 2.30
+    // 1/s over the trusted window, ln(0.25/1e-12)/λ = 10.9 s < 20 s (the full twin, saturated
+    // on this orbit, read 1.73 1/s and 14.5 s: see the test below). The multibody (symplectic)
     // tracks within 0.013 inside it; judged there, it passes.
     let r = upright(NEAR_TOP, "multibody");
     let t = &r.metrics.trust;
@@ -105,4 +106,52 @@ fn a_model_error_is_not_read_as_amplified_discretisation() {
         honest.metrics.trust.engine_growth
     );
     assert!(wrong.metrics.trust.judged_error_max > 10.0 * honest.metrics.trust.judged_error_max);
+}
+
+/// The variational equation (`TwinMethod::Variational`, every run's) against the full twin
+/// (a second DOP853 from a perturbed state, the method before issue 17). Measured on every
+/// registered default scenario: horizons within 0.54 % (pendulum 304.31 → 305.95 s, segway
+/// 63.62 → 63.92 s, omni-robot 513.2 → 512.3 s), exponents within 0.7 % (mass-spring, stable);
+/// the test allows 5 % (the issue's bound), ≥ 9× the largest measured difference.
+///
+/// Not from 6.5e-7 rad below the top (`near_the_top_the_horizon_limits_the_run`): on that
+/// near-homoclinic orbit the full twin, 1e-8 away and let grow ×1e3, is wider than the orbit's
+/// closest pass by the top and saturates (horizon 14.5 s, amplification 1.7e7 over the run); at
+/// a separation of 1e-11 pulled back every ×3 it reads 12.2 s (1.9e16), nearer the variational
+/// equation's ε → 0 limit, 10.92 s (9.4e18) at both separations. This test failed there (10.9 vs
+/// 14.5 s) before that case was left out.
+#[test]
+fn the_variational_horizon_agrees_with_the_full_twin() {
+    use compare::run::run_twin;
+    use compare::trust::TwinMethod;
+    for id in [
+        "pendulum",
+        "segway",
+        "pneumatic-cylinder",
+        "cart-pole",
+        "omni-robot",
+        "dc-motor",
+    ] {
+        let s = Scenario::default_for(id).unwrap();
+        let r = s.resolve().unwrap();
+        let [new, old] = [TwinMethod::Variational, TwinMethod::FullTwin].map(|m| {
+            run_twin(&r, RunOptions::default(), m)
+                .unwrap()
+                .metrics
+                .trust
+        });
+        assert_eq!(new.limits_run, old.limits_run, "{id}");
+        assert_eq!(new.horizon.is_some(), old.horizon.is_some(), "{id}");
+        if let (Some(a), Some(b)) = (new.horizon, old.horizon) {
+            assert!(
+                (a / b - 1.0).abs() < 0.05,
+                "{id}: horizon {a} vs the full twin's {b}"
+            );
+        }
+        let (a, b) = (new.lambda.unwrap(), old.lambda.unwrap());
+        assert!(
+            (a / b - 1.0).abs() < 0.05,
+            "{id}: λ {a} vs the full twin's {b}"
+        );
+    }
 }
