@@ -29,8 +29,11 @@
 //! | twin / engine | the trust horizon's perturbation (the variational equation), over the engine's time |
 //! | harness | `total − engine − sie − reference − twin` (metrics, input, bookkeeping, setup) per tick, over the engine's per tick, or ns/tick below [`SHARE_TICKS`] ticks |
 //!
-//! Two invocations under load (`yes > /dev/null` beside them on the 2-core machine) agree to
-//! within ±20 % per figure; the measured table is in `docs/bench-under-load.md`.
+//! Two invocations under load (`yes > /dev/null` beside them on the shared 2-core machine, load
+//! average 8–9 from other builds) agreed within ±20 % on 152 of 282 figures (the ratios best:
+//! twin/engine 30 of 47, median 1.13×; absolute costs worst, engine µs/step median 1.33×): a
+//! thread's CPU time leaves out the time it waits, not the slower caches and the shared core it
+//! runs on. The measured table is in `docs/bench-under-load.md`.
 
 use std::time::Duration;
 
