@@ -29,8 +29,11 @@
 //! | twin / engine | the trust horizon's perturbation (the variational equation), over the engine's time |
 //! | harness | `total − engine − sie − reference − twin` (metrics, input, bookkeeping, setup) per tick, over the engine's per tick, or ns/tick below [`SHARE_TICKS`] ticks |
 //!
-//! Two invocations under load (`yes > /dev/null` beside them on the 2-core machine) agree to
-//! within ±20 % per figure; the measured table is in `docs/bench-under-load.md`.
+//! Two invocations under load (`yes > /dev/null` beside them on the shared 2-core machine, load
+//! average 8–9 from other builds) agreed within ±20 % on 152 of 282 figures (the ratios best:
+//! twin/engine 30 of 47, median 1.13×; absolute costs worst, engine µs/step median 1.33×): a
+//! thread's CPU time leaves out the time it waits, not the slower caches and the shared core it
+//! runs on. The measured table is in `docs/bench-under-load.md`.
 
 use std::time::Duration;
 
@@ -263,7 +266,13 @@ mod tests {
             let t = r.timings;
             // The parts are those of one run: together they never exceed its total.
             let parts = t.engine + t.reference + t.analytic + t.metrics + t.twin;
-            assert!(parts <= t.total, "{} ({}): {parts} > {}", r.system, r.flavour, t.total);
+            assert!(
+                parts <= t.total,
+                "{} ({}): {parts} > {}",
+                r.system,
+                r.flavour,
+                t.total
+            );
             let harness = t.total - t.engine - t.analytic - t.reference - t.twin;
             let ns = 1e9 * harness / r.ticks as f64;
             assert!((r.harness_ns_per_tick - ns).abs() <= 1e-9 * ns.abs().max(1.0));
