@@ -104,9 +104,8 @@ pub struct Baseline {
     /// The regression-band verdict (`tolerances.state`).
     #[serde(default)]
     pub band_verdict: String,
-    /// The agreement verdict (issue 12 §1a): `null` until a build measures it.
-    #[serde(default)]
-    pub agreement: Option<String>,
+    /// The agreement verdict (issue 12 §1a) with the components it names.
+    pub agreement: String,
     /// Codes of the audit flags raised.
     pub audit: Vec<String>,
     pub metrics: Vec<Metric>,
@@ -148,7 +147,9 @@ pub fn measure(
     for flavour in system.flavours {
         let mut s = scenario.clone();
         s.flavour = Some(flavour.name.to_string());
-        let report = run(&s.resolve()?, RunOptions::default())?;
+        let resolved = s.resolve()?;
+        let mut report = run(&resolved, RunOptions::default())?;
+        crate::run::add_agreement(&resolved, &mut report);
         let mut metrics = run_metrics(&report);
         if let Some(swept) = &swept {
             metrics.extend(sweep_metrics(swept, flavour.name));
@@ -162,7 +163,7 @@ pub fn measure(
             generator: format!("xval {}", env!("CARGO_PKG_VERSION")),
             verdict: report.verdict.word().to_string(),
             band_verdict: report.band_verdict.word().to_string(),
-            agreement: None,
+            agreement: crate::report::agreement_cell(&report),
             audit: report.audit.iter().map(|f| f.code.to_string()).collect(),
             metrics,
         });
@@ -325,9 +326,9 @@ impl FileCheck {
     }
 }
 
-/// The accuracy and band verdicts of a baseline, `pass (band pass)`.
+/// The accuracy, band and agreement verdicts of a baseline, `pass (band pass, agree)`.
 fn verdicts(b: &Baseline) -> String {
-    format!("{} (band {})", b.verdict, b.band_verdict)
+    format!("{} (band {}, {})", b.verdict, b.band_verdict, b.agreement)
 }
 
 /// Compares measured metrics with a committed baseline.
@@ -710,7 +711,7 @@ mod tests {
             generator: "test".into(),
             verdict: "pass".into(),
             band_verdict: "pass".into(),
-            agreement: None,
+            agreement: "agree".into(),
             audit: vec![],
             metrics,
         }

@@ -40,6 +40,7 @@ th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; vertic
 th { background: #f3f3f3; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
 .pass { color: #17651f; font-weight: bold; } .fail { color: #b00020; font-weight: bold; }
+.agree { color: #17651f; } .disagree { color: #b00020; } .inconclusive { color: #8a6d00; }
 .diverged { color: #8a4b00; font-weight: bold; }
 .plots { display: flex; flex-wrap: wrap; gap: 0.6em; }
 figure.plot { margin: 0; border: 1px solid #e3e3e3; padding: 0.2em; background: #fff; }
@@ -161,12 +162,15 @@ fn overview(h: &mut String, report: &Report) {
             .map_or("—".to_string(), |slope| format!("{slope:.2}"));
         let _ = writeln!(
             h,
-            "<tr><td><a href=\"#{}\">{}</a></td><td>{}</td><td>{}</td><td class=\"agreement\">{}</td>{}<td>{}</td><td>{}</td><td class=\"{}\">{}</td>{}{}<td class=\"num\">{}</td><td class=\"num\">{:.2}</td><td>{}</td><td>{}</td></tr>",
+            "<tr><td><a href=\"#{}\">{}</a></td><td>{}</td><td>{}</td><td class=\"agreement {}\">{}</td>{}<td>{}</td><td>{}</td><td class=\"{}\">{}</td>{}{}<td class=\"num\">{}</td><td class=\"num\">{:.2}</td><td>{}</td><td>{}</td></tr>",
             anchor(r.system),
             escape(r.system),
             escape(r.exercise),
             escape(r.scenario.flavour),
-            crate::report::AGREEMENT_PENDING,
+            r.agreement
+                .as_ref()
+                .map_or("inconclusive".to_string(), |a| a.verdict.to_string()),
+            escape(&crate::report::agreement_cell(r)),
             verdict_cell(r),
             escape(&worst),
             escape(&tolerance),
@@ -362,6 +366,9 @@ fn run_section(h: &mut String, r: &RunReport) {
                 d.reason
             ))),
     );
+    if let Some(a) = &r.agreement {
+        agreement_note(h, a);
+    }
     accuracy_table(h, &r.accuracy);
     if !r.audit.is_empty() {
         h.push_str("<ul>\n");
@@ -392,6 +399,31 @@ fn run_section(h: &mut String, r: &RunReport) {
         );
     }
     h.push_str("</div>\n");
+}
+
+/// The agreement verdict of a run, its findings and the floors a named fact explains.
+fn agreement_note(h: &mut String, a: &crate::agreement::Agreement) {
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Agreement (convergence of the engine's field to f and of the \
+         trajectory error with dt): <b class=\"{}\">{}</b>{}</p>",
+        a.verdict,
+        a.verdict,
+        a.reason
+            .as_ref()
+            .map_or(String::new(), |r| escape(&format!(": {r}")))
+    );
+    if a.findings.is_empty() && a.explained.is_empty() {
+        return;
+    }
+    h.push_str("<ul>\n");
+    for f in &a.findings {
+        let _ = writeln!(h, "<li>{}</li>", escape(&f.text));
+    }
+    for e in &a.explained {
+        let _ = writeln!(h, "<li>floor explained: {}</li>", escape(e));
+    }
+    h.push_str("</ul>\n");
 }
 
 /// The accuracy of a run per state component: error over the judged window, scale (and where

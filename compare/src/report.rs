@@ -18,7 +18,7 @@ use crate::files::{self, WriteError, write_atomically};
 use crate::front::{FrontReport, Grid, front};
 use crate::local::{LocalReport, LocalSpec, local};
 use crate::registry::{self, SYSTEMS, System};
-use crate::run::{RunOptions, RunReport, Timings, Verdict, run};
+use crate::run::{RunOptions, RunReport, Timings, Verdict, add_agreement, run};
 use crate::scenario::Scenario;
 use crate::study::{Study, StudyResult};
 use crate::sweep::{FloorCause, SweepReport, SweepSpec, modest_base, sweep};
@@ -165,10 +165,10 @@ impl Piece<'_> {
                 let run_options = RunOptions {
                     samples: REPORT_SAMPLES,
                 };
-                Done::Run(Box::new(run(
-                    &shortened((*s).clone()).resolve()?,
-                    run_options,
-                )?))
+                let resolved = shortened((*s).clone()).resolve()?;
+                let mut report = run(&resolved, run_options)?;
+                add_agreement(&resolved, &mut report);
+                Done::Run(Box::new(report))
             }
             Piece::Science(system) => {
                 let scenario = shortened((system.default_scenario)());
@@ -473,9 +473,12 @@ pub fn worst_component(a: &crate::accuracy::Accuracy) -> (String, String) {
     }
 }
 
-/// The agreement verdict's cell (issue 12 §1a): not measured by this build; the lead fills it
-/// from the `agreement` branch.
-pub const AGREEMENT_PENDING: &str = "—";
+/// The agreement verdict's cell: the verdict and the components its findings name.
+pub fn agreement_cell(r: &RunReport) -> String {
+    r.agreement
+        .as_ref()
+        .map_or("not measured".to_string(), |a| a.cell())
+}
 
 fn row(r: &RunReport) -> Vec<String> {
     let (worst, tolerance) = worst_component(&r.accuracy);
@@ -483,7 +486,7 @@ fn row(r: &RunReport) -> Vec<String> {
         r.system.to_string(),
         r.exercise.to_string(),
         r.scenario.flavour.to_string(),
-        AGREEMENT_PENDING.to_string(),
+        agreement_cell(r),
         verdict_word(r),
         worst,
         tolerance,
@@ -783,8 +786,10 @@ pub fn summary_markdown(report: &Report) -> String {
          converged reference (DOP853), max over the trust horizon, divided by the component's \
          scale (declared, or the reference's range over the run), against a tolerance of that \
          fraction of the scale; the worst component is shown with its unit. `band` is the \
-         regression band of the overall state error (`tolerances.state`, SI). Agreement (model \
-         and second formulation describe the same physics) is `—` where not measured. Energy \
+         regression band of the overall state error (`tolerances.state`, SI). Agreement: do the \
+         model and the second formulation describe the same physics — the engine's one-step \
+         field (x₁ − x₀)/dt − f(x₀, u) and its trajectory error must fall with dt, and a floor \
+         counts only when a named fact explains it; `disagree` names the components. Energy \
          drift is max |E(t) − E(0)| / energy scale.\n",
         report.generator,
         report.runs.len(),

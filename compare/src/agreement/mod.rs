@@ -97,6 +97,24 @@ pub struct Agreement {
 }
 
 impl Agreement {
+    /// The verdict with the components it names, for a table cell: `agree`,
+    /// `disagree (theta, delta)`, `inconclusive (the reference diverged …)`.
+    pub fn cell(&self) -> String {
+        match (self.verdict, &self.reason) {
+            (Verdict::Inconclusive, Some(r)) => format!("inconclusive ({r})"),
+            (Verdict::Disagree, _) => {
+                let mut names: Vec<&str> = Vec::new();
+                for f in &self.findings {
+                    if !names.contains(&f.component.as_str()) {
+                        names.push(&f.component);
+                    }
+                }
+                format!("disagree ({})", names.join(", "))
+            }
+            (v, _) => v.to_string(),
+        }
+    }
+
     /// `agreement: disagree` and one line per finding (the text output of `run`).
     pub fn lines(&self) -> String {
         let mut out = format!("agreement: {}", self.verdict);
