@@ -377,9 +377,20 @@ pub fn run(scenario: &Resolved, options: RunOptions) -> Result<RunReport, Scenar
 /// Decides the agreement verdict of a run's scenario ([`crate::agreement::assess`]) and adds
 /// it to the report, with its cost in [`Timings::agreement`] (`xval run` does this unless
 /// `--no-agreement`).
+///
+/// A run whose reference diverged gets `inconclusive`: there is no trajectory of the model
+/// to converge to. (An engine that blows up is still measured along the reference: a flavour
+/// unstable by design, such as a sampled law, disagrees with the model.)
 pub fn add_agreement(scenario: &Resolved, report: &mut RunReport) {
-    let started = Instant::now();
-    report.agreement = Some(crate::agreement::assess(scenario, scenario.flavour));
+    let started = ThreadTime::now();
+    report.agreement = Some(match &report.divergence {
+        Some(d) if d.side == "reference" => crate::agreement::inconclusive(format!(
+            "the reference diverged at {}: {}",
+            d.when(),
+            d.reason
+        )),
+        _ => crate::agreement::assess(scenario, scenario.flavour),
+    });
     let spent = started.elapsed().as_secs_f64();
     report.timings.agreement = Some(spent);
     report.timings.total += spent;

@@ -158,30 +158,54 @@ fn a_model_with_g_half_a_percent_wrong_fails_the_accuracy_verdict() {
     assert_eq!(wrong.band_verdict, Verdict::Pass);
 }
 
+/// The scenario's own reference, reporting a constraint residual that is not finite: a
+/// metric the state does not show (the state stays finite, so no divergence is detected).
+struct InfiniteResidual(Box<dyn Stepper>);
+
+impl Stepper for InfiniteResidual {
+    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
+        self.0.reset(t, x)
+    }
+    fn step(&mut self, u: &[f64]) -> Result<(), StepError> {
+        self.0.step(u)
+    }
+    fn state(&self, x: &mut [f64]) {
+        self.0.state(x)
+    }
+    fn time(&self) -> f64 {
+        self.0.time()
+    }
+    fn dt(&self) -> f64 {
+        self.0.dt()
+    }
+    fn constraint_residual(&self) -> Option<f64> {
+        Some(f64::INFINITY)
+    }
+}
+
 #[test]
 fn a_non_finite_metric_never_passes() {
-    // ℓ = 1e200: the energy m g ℓ (1 − cos q) is ~1e201 and its drift NaN, the residual ∞.
-    let out = xval(&[
-        "run",
-        "pendulum",
-        "--param",
-        "l=1e200",
-        "--json",
-        "--no-timings",
-    ]);
-    assert_eq!(out.status.code(), Some(0));
-    // It parses: JSON has no NaN literal (the NaN metric is written null, and named here).
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["verdict"], "diverged", "{v}");
-    assert_eq!(v["accuracy"]["verdict"], "diverged");
-    assert_eq!(v["band_verdict"], "diverged");
-    let reason = v["accuracy"]["reason"].as_str().unwrap();
+    // ℓ = 1e200 (the energy m g ℓ (1 − cos q) ~1e201, its drift NaN, the verdict once `pass`)
+    // is refused up front, naming the parameter and its physical range (issue 16 §3).
+    let out = xval(&["run", "pendulum", "--param", "l=1e200", "--json"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
-        reason.starts_with("metrics.") && reason.contains("non-finite"),
+        stderr.contains("parameter l") && stderr.contains("range"),
+        "{stderr}"
+    );
+    // A non-finite metric that gets through (here a residual of ∞ from an otherwise exact
+    // engine) makes the run diverged, naming the metric; without the check it would pass.
+    let s = pendulum(2.0);
+    let engine = InfiniteResidual(s.model.reference(s.engine.dt, s.reference));
+    let r = compare::run::run_with(&s, Box::new(engine), RunOptions::default()).unwrap();
+    assert_eq!(r.verdict, Verdict::Diverged, "{:?}", r.accuracy);
+    assert_eq!(r.band_verdict, Verdict::Diverged);
+    let reason = r.accuracy.reason.as_deref().unwrap();
+    assert!(
+        reason.contains("constraint_residual") && reason.contains("non-finite"),
         "{reason}"
     );
-    let check = xval(&["run", "pendulum", "--param", "l=1e200", "--check"]);
-    assert_eq!(check.status.code(), Some(1));
 }
 
 #[test]

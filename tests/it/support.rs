@@ -117,6 +117,8 @@ const OPTIONAL: &[&str] = &[
     "trust.exceeded_at",
     "growth.seed",
     "growth.slope",
+    // A component of the agreement's trajectory ladder at round-off has no slope.
+    "agreement.trajectory.slopes",
 ];
 
 /// Paths of the `null`s in a JSON value.
@@ -141,7 +143,14 @@ fn nulls(v: &serde_json::Value, path: &str) -> Vec<String> {
 pub fn unexpected_nulls(json: &serde_json::Value) -> Vec<String> {
     nulls(json, "")
         .into_iter()
-        .filter(|k| !OPTIONAL.iter().any(|o| k.ends_with(o)))
+        .filter(|k| {
+            // `.a.b[2]` is an element of the field `.a.b`.
+            let field = k
+                .strip_suffix(']')
+                .and_then(|s| s.rsplit_once('['))
+                .map_or(k.as_str(), |(field, _)| field);
+            !OPTIONAL.iter().any(|o| field.ends_with(o))
+        })
         .collect()
 }
 

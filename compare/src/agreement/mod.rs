@@ -176,7 +176,8 @@ pub fn trajectory_ticks(ticks: u64) -> u64 {
     (ticks / 40).clamp(16, 200).min(ticks)
 }
 
-fn inconclusive(reason: String) -> Agreement {
+/// `inconclusive`, for `reason`.
+pub fn inconclusive(reason: String) -> Agreement {
     Agreement {
         verdict: Verdict::Inconclusive,
         findings: Vec::new(),
