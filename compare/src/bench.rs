@@ -43,7 +43,7 @@ use serde::Serialize;
 use crate::cpu::ThreadTime;
 use crate::error::ScenarioError;
 use crate::report::{Progress, table};
-use crate::run::{RunOptions, Timings, run};
+use crate::run::{RunOptions, Timings, add_agreement, run};
 use crate::scenario::{Resolved, Scenario};
 
 /// How a benchmark runs.
@@ -58,6 +58,10 @@ impl Default for BenchSpec {
         BenchSpec { repeat: 5 }
     }
 }
+
+/// The agreement verdict's cost the bench counts against, as a share of the engine's
+/// (issue 17's target).
+pub const AGREEMENT_TARGET: f64 = 0.25;
 
 /// Runs of at least this many ticks report the harness as a share of the engine's cost.
 pub const SHARE_TICKS: u64 = 1000;
@@ -75,7 +79,9 @@ pub struct BenchRow {
     pub rk4_ns_per_step: f64,
     pub reference_over_engine: f64,
     pub twin_over_engine: f64,
-    /// `total − engine − same_class − reference − twin`, per tick, ns.
+    /// The agreement verdict's cost ([`crate::agreement::assess`]) over the run's engine time.
+    pub agreement_over_engine: f64,
+    /// `total − engine − same_class − reference − twin − agreement`, per tick, ns.
     pub harness_ns_per_tick: f64,
     /// The harness's per-tick cost over the engine's, for runs of at least [`SHARE_TICKS`]
     /// ticks (absent for shorter runs: see [`BenchRow::harness_ns_per_tick`]).
@@ -102,9 +108,16 @@ pub fn bench(
     let mut rows = Vec::new();
     for scenario in plan {
         let resolved = scenario.resolve()?;
-        let mut t = run(&resolved, RunOptions::default())?.timings;
+        // A run as `xval run` makes it, with its agreement verdict.
+        let timed = || {
+            run(&resolved, RunOptions::default()).map(|mut r| {
+                add_agreement(&resolved, &mut r);
+                r.timings
+            })
+        };
+        let mut t = timed()?;
         for _ in 1..repeat {
-            let again = run(&resolved, RunOptions::default())?.timings;
+            let again = timed()?;
             if again.total < t.total {
                 t = again;
             }
@@ -112,7 +125,8 @@ pub fn bench(
         let ticks = resolved.ticks.max(1);
         let per_tick = |seconds: f64| seconds / ticks as f64;
         let engine = t.engine.max(f64::MIN_POSITIVE);
-        let harness = (t.total - t.engine - t.analytic - t.reference - t.twin).max(0.0);
+        let agreement = t.agreement.unwrap_or(0.0);
+        let harness = (t.total - t.engine - t.analytic - t.reference - t.twin - agreement).max(0.0);
         let rk4 = (0..repeat)
             .map(|_| rk4_seconds(&resolved))
             .collect::<Result<Vec<_>, _>>()?
@@ -127,6 +141,7 @@ pub fn bench(
             rk4_ns_per_step: 1e9 * per_tick(rk4),
             reference_over_engine: t.reference / engine,
             twin_over_engine: t.twin / engine,
+            agreement_over_engine: agreement / engine,
             harness_ns_per_tick: 1e9 * per_tick(harness),
             harness_over_engine: (ticks >= SHARE_TICKS).then(|| harness / engine),
             timings: t,
@@ -187,6 +202,7 @@ impl BenchReport {
                     format!("{:.0}", r.rk4_ns_per_step),
                     format!("{:.2}", r.reference_over_engine),
                     format!("{:.2}", r.twin_over_engine),
+                    format!("{:.2}", r.agreement_over_engine),
                     match r.harness_over_engine {
                         Some(share) => format!("{:.1} %", 100.0 * share),
                         None => format!("{:.0} ns/tick", r.harness_ns_per_tick),
@@ -205,6 +221,7 @@ impl BenchReport {
                 "rk4 ns/step",
                 "reference/engine",
                 "twin/engine",
+                "agreement/engine",
                 "harness",
             ],
             &rows,
@@ -243,6 +260,19 @@ impl BenchReport {
         }
         if let Some((row, v)) = worst(|r| r.twin_over_engine) {
             out.push_str(&format!("worst twin/engine: {v:.3}, {row}\n"));
+        }
+        let cheap_agreement = self
+            .rows
+            .iter()
+            .filter(|r| r.agreement_over_engine <= AGREEMENT_TARGET)
+            .count();
+        out.push_str(&format!(
+            "agreement ≤ {:.0} % of the engine in {cheap_agreement} of {} runs\n",
+            100.0 * AGREEMENT_TARGET,
+            self.rows.len()
+        ));
+        if let Some((row, v)) = worst(|r| r.agreement_over_engine) {
+            out.push_str(&format!("worst agreement/engine: {v:.2}, {row}\n"));
         }
         out
     }
