@@ -20,9 +20,10 @@ fn one(name: &str, value: f64) -> Vec<(String, f64)> {
 
 /// Default flavours that agree at default settings (`xval run <id> --json`, `agreement`).
 /// Not listed, because they disagree today with an unexplained floor (see the findings with
-/// `xval run <id> --flavour F`): car and car-trailer (both flavours: θ and δ trajectory error
-/// 1.0e-4 rad, rising from dt to dt/2), cart-pole-high-gain/impulse (ẋ field 1.7e-4 m/s²),
-/// sailboat/rail (ω field 2.3e-6 rad/s²); and the sampled-data flavours by design.
+/// `xval run <id> --flavour F`): car/rail and car-trailer/rail (v field 1.0e-4 m/s², v
+/// trajectory 4.0e-5 m/s), cart-pole-high-gain/impulse (ẋ field 1.7e-4 m/s²), sailboat/rail
+/// (ω field 2.3e-6 rad/s²); and the sampled-data flavours by design. car/impulse and
+/// car-trailer/impulse agree through a trajectory fact (their steering servo's lag).
 const AGREE: &[(&str, &str)] = &[
     ("integrator", "kinematic"),
     ("integrator", "velocity-motor"),
@@ -45,6 +46,8 @@ const AGREE: &[(&str, &str)] = &[
     ("omni-tank", "impulse"),
     ("omni-tank", "rail"),
     ("tank", "impulse"),
+    ("car", "impulse"),
+    ("car-trailer", "impulse"),
     ("sailboat", "impulse"),
     ("dc-motor", "impulse"),
     ("dc-motor-fan", "impulse"),
@@ -65,6 +68,44 @@ fn the_defaults_agree() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Every trajectory fact (`compare::agreement::facts::TRAJECTORY_FACTS`) still holds: each
+/// component it names is still a floor on the default scenario's ladder (slope between the two
+/// finest steps at most `TRAJECTORY_SLOPE`), of its stated size within `FLOOR_MARGIN`; a fact
+/// whose floor vanished or moved fails here.
+#[test]
+fn the_trajectory_facts_hold() {
+    use compare::agreement::TRAJECTORY_SLOPE;
+    use compare::agreement::facts::{FLOOR_MARGIN, TRAJECTORY_FACTS};
+    let mut stale = Vec::new();
+    for fact in TRAJECTORY_FACTS {
+        let a = agreement(fact.system, |s| s.flavour = Some(fact.flavour.to_string()));
+        let ladder = a
+            .trajectory
+            .as_ref()
+            .expect("a continuous system has a ladder");
+        let r = Scenario::default_for(fact.system)
+            .unwrap()
+            .resolve()
+            .unwrap();
+        let states = r.model.info().states;
+        for &(component, floor) in fact.components {
+            let i = states.iter().position(|v| v.name == component).unwrap();
+            let e = ladder.errors[i][ladder.errors[i].len() - 1];
+            let slope = ladder.slopes[i];
+            let still = slope.is_some_and(|s| s <= TRAJECTORY_SLOPE);
+            if !still || e > floor * FLOOR_MARGIN || e < floor / FLOOR_MARGIN {
+                stale.push(format!(
+                    "{} / {} {component}: error {e:.3e} at the finest step (slope {slope:?}), \
+                     the fact says a floor of {floor:.3e} (±{FLOOR_MARGIN}×): measure it again \
+                     ({})",
+                    fact.system, fact.flavour, fact.why
+                ));
+            }
+        }
+    }
+    assert!(stale.is_empty(), "{}", stale.join("\n"));
 }
 
 /// One-sided mutations of 1 % (scene or model side), at default settings: (system, side,

@@ -165,3 +165,55 @@ pub const FACTS: &[Fact] = &[
               1.6e-2, 1.6e-2 cold; warm 9.2e-3, 4.4e-3, 7.2e-4, 1.9e-4)",
     },
 ];
+
+/// One documented trajectory floor: engine state that makes the trajectory error over the
+/// agreement's short ladder (`dt`, `dt/2`, `dt/4` from the scenario's dt) stop falling while
+/// the one-step field still tends to `f` (so no [`Fact`] applies: `xval local` finds nothing).
+#[derive(Debug, Clone, Copy)]
+pub struct TrajectoryFact {
+    pub system: &'static str,
+    pub flavour: &'static str,
+    /// The components it explains, each with its trajectory error at the ladder's finest step
+    /// (`xval run <id> --flavour F --json`, `agreement.trajectory.errors`); the test that
+    /// keeps it true (`tests/it/agreement.rs`) checks each is still a floor of that size
+    /// within [`FLOOR_MARGIN`].
+    pub components: &'static [(&'static str, f64)],
+    pub why: &'static str,
+}
+
+/// The trajectory fact for one system and flavour, if any.
+pub fn find_trajectory(system: &str, flavour: &str) -> Option<&'static TrajectoryFact> {
+    TRAJECTORY_FACTS
+        .iter()
+        .find(|f| f.system == system && f.flavour == flavour)
+}
+
+/// Every documented trajectory floor. Measured by scaling the front wheel's inertia `J`
+/// ([`rapier_scenes::scenes::car::WHEEL_INERTIA`]) and the steering motor's stiffness `K` and
+/// damping `D` in the scene by hand.
+pub const TRAJECTORY_FACTS: &[TrajectoryFact] = &[
+    TrajectoryFact {
+        system: "car",
+        flavour: "impulse",
+        components: &[("theta", 1.04e-4), ("delta", 1.07e-4)],
+        why: "the steering servo's spring: the front wheel's inertia J = 0.6 kg·m² follows the \
+              chassis only through the steering motor (K = 1e4 N·m/rad, D = 200 N·m·s/rad), a \
+              lag ∝ J/K that does not fall with dt (engine state the book's δ̇ = u2 does not \
+              hold). Over the first 0.5 s at dt = 1/60, 1/120, 1/240, δ's error is 2.8e-5, \
+              1.37e-4, 1.07e-4 rad and θ's 5.0e-5, 1.39e-4, 1.04e-4; with J/10: δ 2.5e-4, \
+              4.1e-5, 1.2e-5 and θ 2.1e-4, 2.6e-5, 1.8e-5; with J/100: δ 2.9e-4, 7.3e-5, \
+              1.6e-5 and θ 2.4e-4, 5.7e-5, 9.2e-6 (first order: agree); J, K and D all /10 \
+              reproduce today's numbers to the digit; K×10 alone: δ 1.15e-3, 1.78e-4, 5.4e-5 \
+              (falling) (`xval run car --flavour impulse --json`, `agreement.trajectory`)",
+    },
+    TrajectoryFact {
+        system: "car-trailer",
+        flavour: "impulse",
+        components: &[("theta", 1.04e-4), ("delta", 1.07e-4)],
+        why: "the car's steering servo, as for the car: δ's error 2.8e-5, 1.37e-4, 1.07e-4 rad \
+              and θ's 4.9e-5, 1.39e-4, 1.04e-4 over the first 0.5 s at dt = 1/60, 1/120, \
+              1/240; with the wheel's inertia J/10: δ 2.5e-4, 4.1e-5, 1.2e-5 and θ 2.1e-4, \
+              2.6e-5, 1.8e-5 (`xval run car-trailer --flavour impulse --json`, \
+              `agreement.trajectory`)",
+    },
+];

@@ -10,7 +10,8 @@
 //! - the trajectory error over a short step ladder (`dt`, `dt/2`, `dt/4` over the first
 //!   [`trajectory_ticks`] ticks) against the reference must fall at the engine's first order
 //!   (slope between the finest rungs above [`TRAJECTORY_SLOPE`]), or stay at round-off;
-//! - a floor is allowed only where a [`facts::Fact`] names it.
+//! - a floor is allowed only where a [`facts::Fact`] names it (a trajectory floor also where a
+//!   [`facts::TrajectoryFact`] names every component that has one).
 //!
 //! A discrete-time system's one-tick map cannot be refined: it agrees when the engine's map
 //! equals the model's to round-off ([`MAP_ROUND_OFF`]) at every state along its trajectory.
@@ -342,12 +343,22 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
         }
     };
     let floors = trajectory_floors(r, &trajectory);
+    let named = facts::find_trajectory(info.id, flavour.name).filter(|t| {
+        floors
+            .iter()
+            .all(|f| t.components.iter().any(|(c, _)| *c == f.component))
+    });
     if fact.is_some_and(|f| f.trajectory) && !floors.is_empty() {
         explained.push(format!(
             "{} / {} (trajectory): {}",
             info.id,
             flavour.name,
             fact.map_or("", |f| f.why)
+        ));
+    } else if let Some(t) = named.filter(|_| !floors.is_empty()) {
+        explained.push(format!(
+            "{} / {} (trajectory): {}",
+            info.id, flavour.name, t.why
         ));
     } else {
         findings.extend(floors);
