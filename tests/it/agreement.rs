@@ -21,9 +21,9 @@ fn one(name: &str, value: f64) -> Vec<(String, f64)> {
 /// Default flavours that agree at default settings (`xval run <id> --json`, `agreement`).
 /// Not listed, because they disagree today with an unexplained floor (see the findings with
 /// `xval run <id> --flavour F`): car/rail and car-trailer/rail (v field 1.0e-4 m/s², v
-/// trajectory 4.0e-5 m/s), cart-pole-high-gain/impulse (ẋ field 1.7e-4 m/s²), sailboat/rail
-/// (ω field 2.3e-6 rad/s²); and the sampled-data flavours by design. car/impulse and
-/// car-trailer/impulse agree through a trajectory fact (their steering servo's lag).
+/// trajectory 4.0e-5 m/s), cart-pole-high-gain/impulse (ẋ field 1.7e-4 m/s²); and the
+/// sampled-data flavours by design. car/impulse, car-trailer/impulse (the steering servo's
+/// lag) and sailboat/rail (the rig's inertia) agree through a component fact.
 const AGREE: &[(&str, &str)] = &[
     ("integrator", "kinematic"),
     ("integrator", "velocity-motor"),
@@ -49,6 +49,7 @@ const AGREE: &[(&str, &str)] = &[
     ("car", "impulse"),
     ("car-trailer", "impulse"),
     ("sailboat", "impulse"),
+    ("sailboat", "rail"),
     ("dc-motor", "impulse"),
     ("dc-motor-fan", "impulse"),
     ("rlc", "kirchhoff"),
@@ -70,16 +71,18 @@ fn the_defaults_agree() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
-/// Every trajectory fact (`compare::agreement::facts::TRAJECTORY_FACTS`) still holds: each
-/// component it names is still a floor on the default scenario's ladder (slope between the two
-/// finest steps at most `TRAJECTORY_SLOPE`), of its stated size within `FLOOR_MARGIN`; a fact
-/// whose floor vanished or moved fails here.
+/// Every component fact (`compare::agreement::facts::COMPONENT_FACTS`) still holds: each
+/// component it names is still a floor on the default scenario's ladders (the field's slope
+/// between the two finest steps at most `FIELD_SLOPE`, the trajectory's at most
+/// `TRAJECTORY_SLOPE`), of its stated size within `FLOOR_MARGIN`; a fact whose floor vanished
+/// or moved fails here.
 #[test]
-fn the_trajectory_facts_hold() {
+fn the_component_facts_hold() {
     use compare::agreement::TRAJECTORY_SLOPE;
-    use compare::agreement::facts::{FLOOR_MARGIN, TRAJECTORY_FACTS};
+    use compare::agreement::facts::{COMPONENT_FACTS, FLOOR_MARGIN};
+    use compare::local::FIELD_SLOPE;
     let mut stale = Vec::new();
-    for fact in TRAJECTORY_FACTS {
+    for fact in COMPONENT_FACTS {
         let a = agreement(fact.system, |s| s.flavour = Some(fact.flavour.to_string()));
         let ladder = a
             .trajectory
@@ -90,16 +93,27 @@ fn the_trajectory_facts_hold() {
             .resolve()
             .unwrap();
         let states = r.model.info().states;
-        for &(component, floor) in fact.components {
-            let i = states.iter().position(|v| v.name == component).unwrap();
+        let index = |c: &str| states.iter().position(|v| v.name == c).unwrap();
+        // (which, component, stated floor, measured at the finest step, still a floor)
+        let mut checks = Vec::new();
+        for &(c, floor) in fact.field {
+            let m = &a.field_medians[index(c)];
+            let (fine, finest) = (m[m.len() - 2], m[m.len() - 1]);
+            let d = &a.field_dts;
+            let slope = (fine / finest).ln() / (d[d.len() - 2] / d[d.len() - 1]).ln();
+            checks.push(("field", c, floor, finest, slope <= FIELD_SLOPE));
+        }
+        for &(c, floor) in fact.trajectory {
+            let i = index(c);
             let e = ladder.errors[i][ladder.errors[i].len() - 1];
-            let slope = ladder.slopes[i];
-            let still = slope.is_some_and(|s| s <= TRAJECTORY_SLOPE);
+            let still = ladder.slopes[i].is_some_and(|s| s <= TRAJECTORY_SLOPE);
+            checks.push(("trajectory", c, floor, e, still));
+        }
+        for (which, c, floor, e, still) in checks {
             if !still || e > floor * FLOOR_MARGIN || e < floor / FLOOR_MARGIN {
                 stale.push(format!(
-                    "{} / {} {component}: error {e:.3e} at the finest step (slope {slope:?}), \
-                     the fact says a floor of {floor:.3e} (±{FLOOR_MARGIN}×): measure it again \
-                     ({})",
+                    "{} / {} {which} {c}: {e:.3e} at the finest step (still a floor: {still}), \
+                     the fact says {floor:.3e} (±{FLOOR_MARGIN}×): measure it again ({})",
                     fact.system, fact.flavour, fact.why
                 ));
             }

@@ -166,36 +166,43 @@ pub const FACTS: &[Fact] = &[
     },
 ];
 
-/// One documented trajectory floor: engine state that makes the trajectory error over the
-/// agreement's short ladder (`dt`, `dt/2`, `dt/4` from the scenario's dt) stop falling while
-/// the one-step field still tends to `f` (so no [`Fact`] applies: `xval local` finds nothing).
+/// One documented floor of single components on the agreement's own ladders (the scenario's
+/// reference trajectory, warm): engine state too small to show in `xval local`'s max over the
+/// components over its box samples, so that no [`Fact`] applies (`xval local` finds the field
+/// tending to `f`).
 #[derive(Debug, Clone, Copy)]
-pub struct TrajectoryFact {
+pub struct ComponentFact {
     pub system: &'static str,
     pub flavour: &'static str,
-    /// The components it explains, each with its trajectory error at the ladder's finest step
-    /// (`xval run <id> --flavour F --json`, `agreement.trajectory.errors`); the test that
-    /// keeps it true (`tests/it/agreement.rs`) checks each is still a floor of that size
-    /// within [`FLOOR_MARGIN`].
-    pub components: &'static [(&'static str, f64)],
+    /// The components whose field floor it explains, each with its median field error at the
+    /// field ladder's finest step (`xval run <id> --flavour F --json`,
+    /// `agreement.field_medians`).
+    pub field: &'static [(&'static str, f64)],
+    /// The components whose trajectory floor it explains, each with its error at the
+    /// trajectory ladder's finest step (`agreement.trajectory.errors`).
+    pub trajectory: &'static [(&'static str, f64)],
+    /// The test that keeps it true (`tests/it/agreement.rs`) checks each floor is still a
+    /// floor of that size within [`FLOOR_MARGIN`].
     pub why: &'static str,
 }
 
-/// The trajectory fact for one system and flavour, if any.
-pub fn find_trajectory(system: &str, flavour: &str) -> Option<&'static TrajectoryFact> {
-    TRAJECTORY_FACTS
+/// The component fact for one system and flavour, if any.
+pub fn find_component(system: &str, flavour: &str) -> Option<&'static ComponentFact> {
+    COMPONENT_FACTS
         .iter()
         .find(|f| f.system == system && f.flavour == flavour)
 }
 
-/// Every documented trajectory floor. Measured by scaling the front wheel's inertia `J`
-/// ([`rapier_scenes::scenes::car::WHEEL_INERTIA`]) and the steering motor's stiffness `K` and
-/// damping `D` in the scene by hand.
-pub const TRAJECTORY_FACTS: &[TrajectoryFact] = &[
-    TrajectoryFact {
+/// Every documented component floor. Measured by scaling, by hand in the scene, the car's
+/// front-wheel inertia `J` ([`rapier_scenes::scenes::car::WHEEL_INERTIA`]) and steering motor
+/// `K`, `D`, and the sailboat's rig fraction ([`rapier_scenes::scenes::sailboat::RIG_FRACTION`])
+/// and motor damping ([`rapier_scenes::scenes::sailboat::MOTOR_DAMPING`]).
+pub const COMPONENT_FACTS: &[ComponentFact] = &[
+    ComponentFact {
         system: "car",
         flavour: "impulse",
-        components: &[("theta", 1.04e-4), ("delta", 1.07e-4)],
+        field: &[],
+        trajectory: &[("theta", 1.04e-4), ("delta", 1.07e-4)],
         why: "the steering servo's spring: the front wheel's inertia J = 0.6 kg·m² follows the \
               chassis only through the steering motor (K = 1e4 N·m/rad, D = 200 N·m·s/rad), a \
               lag ∝ J/K that does not fall with dt (engine state the book's δ̇ = u2 does not \
@@ -206,14 +213,30 @@ pub const TRAJECTORY_FACTS: &[TrajectoryFact] = &[
               reproduce today's numbers to the digit; K×10 alone: δ 1.15e-3, 1.78e-4, 5.4e-5 \
               (falling) (`xval run car --flavour impulse --json`, `agreement.trajectory`)",
     },
-    TrajectoryFact {
+    ComponentFact {
         system: "car-trailer",
         flavour: "impulse",
-        components: &[("theta", 1.04e-4), ("delta", 1.07e-4)],
+        field: &[],
+        trajectory: &[("theta", 1.04e-4), ("delta", 1.07e-4)],
         why: "the car's steering servo, as for the car: δ's error 2.8e-5, 1.37e-4, 1.07e-4 rad \
               and θ's 4.9e-5, 1.39e-4, 1.04e-4 over the first 0.5 s at dt = 1/60, 1/120, \
               1/240; with the wheel's inertia J/10: δ 2.5e-4, 4.1e-5, 1.2e-5 and θ 2.1e-4, \
               2.6e-5, 1.8e-5 (`xval run car-trailer --flavour impulse --json`, \
               `agreement.trajectory`)",
+    },
+    ComponentFact {
+        system: "sailboat",
+        flavour: "rail",
+        field: &[("omega", 2.245e-6)],
+        trajectory: &[],
+        why: "the rig's own inertia behind its velocity motors: the sail and the rudder (a \
+              RIG_FRACTION = 1e-3 of the boat's mass and inertia, the book's have none) follow \
+              u1, u2 through motors of damping D = 1e8 N·m·s/rad, and ω̇ misses by a floor ∝ \
+              rig/D (engine state the book's state does not hold). Median ω field error over \
+              the 16 trajectory states at dt = 1/60, 1/240, 1/960: 2.5e-6, 1.7e-6, 2.2e-6 rad/s²; \
+              rig ×0.1: 2.5e-6, 6.5e-7, 3.7e-7; ×0.01: 2.5e-6, 6.4e-7, 1.6e-7 (falls: agree); \
+              ×10: 3.1e-6, 5.8e-6, 1.6e-5; D×10: 2.5e-6, 6.4e-7, 3.8e-7; D/10: 4.2e-6, 6.7e-6, \
+              1.6e-5; substeps 2, 8 and 4 PGS or stabilisation iterations change nothing \
+              (`xval run sailboat --flavour rail --json`, `agreement.field_medians`)",
     },
 ];

@@ -10,8 +10,8 @@
 //! - the trajectory error over a short step ladder (`dt`, `dt/2`, `dt/4` over the first
 //!   [`trajectory_ticks`] ticks) against the reference must fall at the engine's first order
 //!   (slope between the finest rungs above [`TRAJECTORY_SLOPE`]), or stay at round-off;
-//! - a floor is allowed only where a [`facts::Fact`] names it (a trajectory floor also where a
-//!   [`facts::TrajectoryFact`] names every component that has one).
+//! - a floor is allowed only where a [`facts::Fact`] names it (or where a
+//!   [`facts::ComponentFact`] names every component that has one).
 //!
 //! A discrete-time system's one-tick map cannot be refined: it agrees when the engine's map
 //! equals the model's to round-off ([`MAP_ROUND_OFF`]) at every state along its trajectory.
@@ -302,6 +302,12 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
     }
     let points = perturb(r, &points);
     let fact = facts::find(info.id, flavour.name);
+    let component = facts::find_component(info.id, flavour.name);
+    let names = |floors: &[Finding], listed: &[(&str, f64)]| {
+        floors
+            .iter()
+            .all(|f| listed.iter().any(|(c, _)| *c == f.component))
+    };
     // Always the warm step: a fresh scene has no warm-start impulses, so its first step is
     // the one no later step repeats (the cold-start facts); the warm step is the engine's.
     let warm = true;
@@ -329,7 +335,10 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
                 f
             }));
         }
-        _ => findings.extend(floors),
+        _ => match component.filter(|c| !floors.is_empty() && names(&floors, c.field)) {
+            Some(c) => explained.push(format!("{} / {}: {}", info.id, flavour.name, c.why)),
+            None => findings.extend(floors),
+        },
     }
     let trajectory = match ladder(r, flavour) {
         Ok(l) => l,
@@ -343,11 +352,7 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
         }
     };
     let floors = trajectory_floors(r, &trajectory);
-    let named = facts::find_trajectory(info.id, flavour.name).filter(|t| {
-        floors
-            .iter()
-            .all(|f| t.components.iter().any(|(c, _)| *c == f.component))
-    });
+    let named = component.filter(|t| names(&floors, t.trajectory));
     if fact.is_some_and(|f| f.trajectory) && !floors.is_empty() {
         explained.push(format!(
             "{} / {} (trajectory): {}",
