@@ -20,9 +20,10 @@ fn one(name: &str, value: f64) -> Vec<(String, f64)> {
 
 /// Default flavours that agree at default settings (`xval run <id> --json`, `agreement`).
 /// Not listed, because they disagree today with an unexplained floor (see the findings with
-/// `xval run <id> --flavour F`): car and car-trailer (both flavours: θ and δ trajectory error
-/// 1.0e-4 rad, rising from dt to dt/2), cart-pole-high-gain/impulse (ẋ field 1.7e-4 m/s²),
-/// sailboat/rail (ω field 2.3e-6 rad/s²); and the sampled-data flavours by design.
+/// `xval run <id> --flavour F`): car/rail and car-trailer/rail (v field 1.0e-4 m/s², v
+/// trajectory 4.0e-5 m/s), cart-pole-high-gain/impulse (ẋ field 1.7e-4 m/s²); and the
+/// sampled-data flavours by design. car/impulse, car-trailer/impulse (the steering servo's
+/// lag) and sailboat/rail (the rig's inertia) agree through a component fact.
 const AGREE: &[(&str, &str)] = &[
     ("integrator", "kinematic"),
     ("integrator", "velocity-motor"),
@@ -45,7 +46,10 @@ const AGREE: &[(&str, &str)] = &[
     ("omni-tank", "impulse"),
     ("omni-tank", "rail"),
     ("tank", "impulse"),
+    ("car", "impulse"),
+    ("car-trailer", "impulse"),
     ("sailboat", "impulse"),
+    ("sailboat", "rail"),
     ("dc-motor", "impulse"),
     ("dc-motor-fan", "impulse"),
     ("rlc", "kirchhoff"),
@@ -65,6 +69,57 @@ fn the_defaults_agree() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Every component fact (`compare::agreement::facts::COMPONENT_FACTS`) still holds: each
+/// component it names is still a floor on the default scenario's ladders (the field's slope
+/// between the two finest steps at most `FIELD_SLOPE`, the trajectory's at most
+/// `TRAJECTORY_SLOPE`), of its stated size within `FLOOR_MARGIN`; a fact whose floor vanished
+/// or moved fails here.
+#[test]
+fn the_component_facts_hold() {
+    use compare::agreement::TRAJECTORY_SLOPE;
+    use compare::agreement::facts::{COMPONENT_FACTS, FLOOR_MARGIN};
+    use compare::local::FIELD_SLOPE;
+    let mut stale = Vec::new();
+    for fact in COMPONENT_FACTS {
+        let a = agreement(fact.system, |s| s.flavour = Some(fact.flavour.to_string()));
+        let ladder = a
+            .trajectory
+            .as_ref()
+            .expect("a continuous system has a ladder");
+        let r = Scenario::default_for(fact.system)
+            .unwrap()
+            .resolve()
+            .unwrap();
+        let states = r.model.info().states;
+        let index = |c: &str| states.iter().position(|v| v.name == c).unwrap();
+        // (which, component, stated floor, measured at the finest step, still a floor)
+        let mut checks = Vec::new();
+        for &(c, floor) in fact.field {
+            let m = &a.field_medians[index(c)];
+            let (fine, finest) = (m[m.len() - 2], m[m.len() - 1]);
+            let d = &a.field_dts;
+            let slope = (fine / finest).ln() / (d[d.len() - 2] / d[d.len() - 1]).ln();
+            checks.push(("field", c, floor, finest, slope <= FIELD_SLOPE));
+        }
+        for &(c, floor) in fact.trajectory {
+            let i = index(c);
+            let e = ladder.errors[i][ladder.errors[i].len() - 1];
+            let still = ladder.slopes[i].is_some_and(|s| s <= TRAJECTORY_SLOPE);
+            checks.push(("trajectory", c, floor, e, still));
+        }
+        for (which, c, floor, e, still) in checks {
+            if !still || e > floor * FLOOR_MARGIN || e < floor / FLOOR_MARGIN {
+                stale.push(format!(
+                    "{} / {} {which} {c}: {e:.3e} at the finest step (still a floor: {still}), \
+                     the fact says {floor:.3e} (±{FLOOR_MARGIN}×): measure it again ({})",
+                    fact.system, fact.flavour, fact.why
+                ));
+            }
+        }
+    }
+    assert!(stale.is_empty(), "{}", stale.join("\n"));
 }
 
 /// One-sided mutations of 1 % (scene or model side), at default settings: (system, side,
