@@ -295,7 +295,8 @@ mod tests {
         for r in &report.rows {
             let t = r.timings;
             // The parts are those of one run: together they never exceed its total.
-            let parts = t.engine + t.reference + t.analytic + t.metrics + t.twin;
+            let agreement = t.agreement.expect("every bench run decides its agreement");
+            let parts = t.engine + t.reference + t.analytic + t.metrics + t.twin + agreement;
             assert!(
                 parts <= t.total,
                 "{} ({}): {parts} > {}",
@@ -303,7 +304,8 @@ mod tests {
                 r.flavour,
                 t.total
             );
-            let harness = t.total - t.engine - t.analytic - t.reference - t.twin;
+            let harness = t.total - t.engine - t.analytic - t.reference - t.twin - agreement;
+            assert!((r.agreement_over_engine - agreement / t.engine).abs() <= 1e-12);
             let ns = 1e9 * harness / r.ticks as f64;
             assert!((r.harness_ns_per_tick - ns).abs() <= 1e-9 * ns.abs().max(1.0));
             assert_eq!(r.harness_over_engine.is_some(), r.ticks >= SHARE_TICKS);

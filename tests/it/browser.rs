@@ -152,7 +152,17 @@ fn report_renders_in_chromium_without_console_errors_and_with_every_plot_drawn()
         .map(|c| c.split_once('>').map_or("", |(_, rest)| rest))
         .map(|c| c.split("</td>").next().unwrap_or(""))
         .collect();
-    let order: f64 = cells[8].parse().expect("the order cell is a number");
+    // The column is found by its header, so that a column added before it moves nothing.
+    let header = html
+        .split("<tr>")
+        .find(|r| r.contains("<th>system</th>"))
+        .expect("the overview's header row");
+    let column = header
+        .split("<th")
+        .skip(1)
+        .position(|h| h.contains(">order</th>"))
+        .expect("an order column");
+    let order: f64 = cells[column].parse().expect("the order cell is a number");
     assert!(
         (0.9..=1.1).contains(&order),
         "pendulum impulse order {order}"
