@@ -33,7 +33,11 @@
 //!   [`crate::grip::set_rates`] carries the wheel along: no lag (its `δ` error converges:
 //!   4.4e-6 at 1/7680). Its own floor, `y` ≈ 4e-4 at 1/3840 and 1/7680 (a drift of
 //!   −1.8e-5 m/s while `x`, `θ`, `δ` converge), falls to 1.0e-4 with `J/10`: the wheel's
-//!   inertia again, by a path not yet traced.
+//!   inertia again, by a path not yet traced. On the agreement's short ladder (the first
+//!   0.5 s at dt = 1/60, 1/120, 1/240) the impulse flavour's `θ` and `δ` errors stop falling
+//!   at 1.0e-4 rad, a floor ∝ `J` (`J/10`: `δ` 1.2e-5 at 1/240; `J`, `K`, `D` all /10: the
+//!   same numbers): the wheel's inertia behind the servo, a `compare::agreement::facts`
+//!   component fact.
 //! * Grip: the rear axle cannot slip sideways; the front axle moves along the front wheel's
 //!   heading at the front wheel's speed `v_ref`, integrated from `u1 = v̇` (a velocity-servoed
 //!   drive: "the acceleration of the front wheels" is the input). Both are [`Contact`]s on the
