@@ -39,6 +39,17 @@ pub enum Verdict {
     Inconclusive,
 }
 
+impl Verdict {
+    /// A measured agreement: `disagree` when anything is unexplained, else `agree`.
+    fn of(findings: &[Finding]) -> Verdict {
+        if findings.is_empty() {
+            Verdict::Agree
+        } else {
+            Verdict::Disagree
+        }
+    }
+}
+
 impl std::fmt::Display for Verdict {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
@@ -370,11 +381,7 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
         findings.extend(floors);
     }
     Agreement {
-        verdict: if findings.is_empty() {
-            Verdict::Agree
-        } else {
-            Verdict::Disagree
-        },
+        verdict: Verdict::of(&findings),
         findings,
         reason: None,
         explained,
@@ -588,11 +595,7 @@ fn discrete(
         }
     }
     Agreement {
-        verdict: if findings.is_empty() {
-            Verdict::Agree
-        } else {
-            Verdict::Disagree
-        },
+        verdict: Verdict::of(&findings),
         findings,
         reason: None,
         explained: Vec::new(),
