@@ -157,7 +157,7 @@ impl<T: Model<N, 1>, const N: usize> Hand for Generic<T, N> {
 
 /// A system's two sides, from its default parameters (through `black_box`: not constants).
 fn sides(id: &str) -> (Box<dyn Hand>, Box<dyn Hand>) {
-    let spec = analytic::registry::find(id).expect("a registered system");
+    let spec = compare::registry::model(id).expect("a registered system");
     let p = black_box(Params::defaults(spec.info));
     match id {
         "pendulum" => {

@@ -9,7 +9,6 @@ use compare::{RunOptions, Scenario, run};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Vector1, Vector2};
 use rapier_scenes::EngineSettings;
-use rapier_scenes::scenes::pendulum::PENDULUM_FLAVOURS;
 
 fn pendulum() -> Pendulum {
     Pendulum {
@@ -35,7 +34,7 @@ fn analytic_rk4_step(c: &mut Criterion) {
 
 fn rapier_step(c: &mut Criterion) {
     let params = analytic::Params::defaults(&<Pendulum as analytic::Model<2, 1>>::INFO);
-    for flavour in PENDULUM_FLAVOURS {
+    for flavour in compare::registry::find("pendulum").unwrap().flavours {
         let mut scene = (flavour.build)(&params, &EngineSettings::with_dt(1e-3)).unwrap();
         scene.reset(0.0, &[0.5, 0.0]).unwrap();
         c.bench_function(&format!("pendulum/rapier-step-{}", flavour.name), |b| {

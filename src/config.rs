@@ -1,6 +1,6 @@
 //! Raw flags → validated library values. Every error names the flag and the value.
 
-use analytic::{DynModel, Method, ModelInfo, Params, Signal, registry};
+use analytic::{DynModel, Method, ModelInfo, Params, Signal};
 use compare::front::Grid;
 use compare::local::LocalSpec;
 use compare::shard::Shard;
@@ -144,7 +144,7 @@ pub fn parse_params(items: &[String]) -> Result<Vec<(String, f64)>, Usage> {
 
 /// A model built from `--param` and `--variant`.
 pub fn model(args: &ModelArgs) -> Result<(Box<dyn DynModel>, &'static ModelInfo), Usage> {
-    let spec = registry::find(&args.system)?;
+    let spec = compare::registry::model(&args.system)?;
     let info = spec.info;
     let variant = match &args.variant {
         Some(name) => info.variant(name)?,

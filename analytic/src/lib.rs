@@ -3,14 +3,15 @@
 //!
 //! Each system of the seed chapter (a robotics textbook's chapter 1, "Modeling") is a
 //! [`Model`]: the book's state, input, output and parameter names in the book's order, its
-//! vector field `f`, its output `g` and, where the book gives one, its energy. The registry
-//! ([`registry::MODELS`]) lists them all; the command line and the comparator see them
-//! through [`DynModel`].
+//! vector field `f`, its output `g` and, where the book gives one, its energy. Each file of
+//! [`systems`] exports its [`ModelSpec`]; the one table of systems is `compare::registry`
+//! (this crate cannot see it: it lists the flavours too); the command line and the comparator
+//! see a model through [`DynModel`].
 //!
 //! ```
-//! use analytic::{Params, registry};
+//! use analytic::Params;
 //!
-//! let spec = registry::find("pendulum")?;
+//! let spec = &analytic::systems::pendulum::SPEC;
 //! let params = Params::resolve(spec.info, &[("m".into(), 2.0), ("l".into(), 1.5)])?;
 //! let pendulum = spec.build(&params, 0)?;
 //! let mut dx = [0.0; 2];
@@ -30,7 +31,6 @@ pub mod model;
 pub mod num;
 pub mod params;
 pub mod reference;
-pub mod registry;
 pub mod sample;
 pub mod signal;
 pub mod stepper;

@@ -41,6 +41,7 @@ pub mod shard;
 pub mod stats;
 pub mod study;
 pub mod sweep;
+pub mod system;
 pub mod systems;
 pub mod trust;
 

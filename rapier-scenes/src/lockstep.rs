@@ -37,26 +37,30 @@ const ROTOR_MASS: f64 = 1.0;
 /// Radius of gyration given to a piston, m (its rotation is locked by the joint).
 const PISTON_GYRATION: f64 = 0.01;
 
-/// The impulse and multibody flavours of the co-simulated model `T` (its default variant),
-/// with their one-line docs.
-pub const fn flavours<T: CoSimulated<N, M>, const N: usize, const M: usize>(
-    impulse: &'static str,
-    multibody: &'static str,
-) -> [Flavour; 2] {
-    [
-        Flavour {
-            name: "impulse",
-            doc: impulse,
-            joints: Some(Joints::Impulse),
-            build: build::<T, N, M, false>,
-        },
-        Flavour {
-            name: "multibody",
-            doc: multibody,
-            joints: Some(Joints::Multibody),
-            build: build::<T, N, M, true>,
-        },
-    ]
+/// The impulse flavour of the co-simulated model `T` (its default variant), with its one-line
+/// doc: the body on an impulse joint.
+pub const fn impulse<T: CoSimulated<N, M>, const N: usize, const M: usize>(
+    doc: &'static str,
+) -> Flavour {
+    Flavour {
+        name: "impulse",
+        doc,
+        joints: Some(Joints::Impulse),
+        build: build::<T, N, M, false>,
+    }
+}
+
+/// The multibody flavour of the co-simulated model `T` (its default variant), with its
+/// one-line doc: the body as a multibody link.
+pub const fn multibody<T: CoSimulated<N, M>, const N: usize, const M: usize>(
+    doc: &'static str,
+) -> Flavour {
+    Flavour {
+        name: "multibody",
+        doc,
+        joints: Some(Joints::Multibody),
+        build: build::<T, N, M, true>,
+    }
 }
 
 fn build<T: CoSimulated<N, M>, const N: usize, const M: usize, const MULTIBODY: bool>(

@@ -6,7 +6,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use analytic::sample::{SplitMix64, draw};
-use analytic::{Kind, Method, Params, registry};
+use analytic::{Kind, Method, Params};
 
 /// The system allocator, counting the allocations of each thread.
 struct Counting;
@@ -57,7 +57,7 @@ fn samples(model: &dyn analytic::DynModel, n: usize) -> Vec<(Vec<f64>, Vec<f64>)
 
 #[test]
 fn f_of_every_variant_of_every_model_allocates_nothing() {
-    for spec in registry::MODELS {
+    for spec in compare::SYSTEMS.iter().map(|s| s.model) {
         let params = Params::defaults(spec.info);
         for (variant, v) in spec.info.variants.iter().enumerate() {
             let model = spec.build(&params, variant).unwrap();
@@ -76,7 +76,7 @@ fn f_of_every_variant_of_every_model_allocates_nothing() {
 
 #[test]
 fn a_tick_of_every_harness_integrator_allocates_nothing() {
-    for spec in registry::MODELS {
+    for spec in compare::SYSTEMS.iter().map(|s| s.model) {
         let params = Params::defaults(spec.info);
         let model = spec.build(&params, 0).unwrap();
         let (x0, u) = samples(model.as_ref(), 1).remove(0);

@@ -1,6 +1,6 @@
 //! The cart-pole (exercise 1.5), its kinematic model and the high-gain loop (1.6), end to end.
 
-use analytic::{Params, checks, registry};
+use analytic::{Params, checks};
 use compare::Verdict;
 
 use crate::support::{BAND, assert_band, number, run_default, run_study, xval_json};
@@ -45,7 +45,7 @@ fn eval_gives_the_hand_computed_accelerations() {
 #[test]
 fn newton_euler_systems_agree_with_the_closed_forms() {
     for id in ["cart-pole", "cart-pole-high-gain"] {
-        let spec = registry::find(id).unwrap();
+        let spec = compare::registry::model(id).unwrap();
         let d = checks::derivations(spec, &Params::defaults(spec.info), 1000, 7);
         assert_eq!(d.len(), 1);
         assert_eq!(d[0].variant, "newton-euler");

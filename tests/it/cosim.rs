@@ -101,7 +101,7 @@ fn the_coupling_error_is_first_order_and_vanishes_with_one_substep() {
 }
 
 fn lockstep_order<T: CoSimulated<N, M>, const N: usize, const M: usize>(id: &str) -> f64 {
-    let spec = analytic::registry::find(id).unwrap();
+    let spec = compare::registry::model(id).unwrap();
     let params = Params::defaults(spec.info);
     let model = spec.build(&params, 0).unwrap();
     let dts = [1.0 / 240.0, 1.0 / 480.0, 1.0 / 960.0, 1.0 / 1920.0];
@@ -225,7 +225,7 @@ fn rapiers_four_substeps_pump_the_cylinder_out_of_its_domain() {
 fn linearity_as_the_book_says() {
     // 1.14 part 1 linear, part 2 "nonlinear"; 1.15 "is this linear?" — yes.
     for (id, linear) in [("dc-motor", true), ("dc-motor-fan", false), ("rlc", true)] {
-        let spec = analytic::registry::find(id).unwrap();
+        let spec = compare::registry::model(id).unwrap();
         let model = spec.build(&Params::defaults(spec.info), 0).unwrap();
         let l = analytic::checks::superposition(model.as_ref(), 500, 7);
         assert_eq!(l.book_says, Some(linear), "{id}");

@@ -125,7 +125,7 @@ fn superposition_says_what_it_can() {
     // whole numbers, combined with whole positive weights, and is linear: x(k+1) = [[0, 1],
     // [1, 1]]·x(k).
     let report = |id: &str| {
-        let spec = analytic::registry::find(id).unwrap();
+        let spec = compare::registry::model(id).unwrap();
         let m = spec
             .build(&analytic::Params::defaults(spec.info), 0)
             .unwrap();

@@ -1,7 +1,7 @@
 //! The integrator (exercise 1.1), the second-order system (1.2) and the mass-spring system
 //! (1.3), end to end.
 
-use analytic::{Signal, checks, registry};
+use analytic::{Signal, checks};
 use compare::Verdict;
 
 use crate::support::{BAND, assert_band, model, run_default, run_study, xval, xval_json};
@@ -100,7 +100,7 @@ fn the_book_says_linear_and_superposition_agrees() {
 #[test]
 fn printed_component_and_matrix_forms_agree() {
     for id in ["second-order", "mass-spring"] {
-        let spec = registry::find(id).unwrap();
+        let spec = compare::registry::model(id).unwrap();
         let params = analytic::Params::defaults(spec.info);
         let d = checks::derivations(spec, &params, 500, 5);
         assert_eq!(d.len(), 1, "{id}");

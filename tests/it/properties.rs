@@ -176,7 +176,7 @@ fn superposition_holds_for_the_linear_systems() {
 /// `L` ahead, along θ + δ; the trailer's axle, `L_r` behind the hitch at `(x, y)`, along θ_r.
 /// Each is derived here from rigid-body kinematics, not from the model's formulas.
 fn no_slip_points(id: &str, x: &[f64], dx: &[f64]) -> Vec<(&'static str, [f64; 2], f64)> {
-    let p = Params::defaults(analytic::registry::find(id).expect("registered").info);
+    let p = Params::defaults(compare::registry::model(id).expect("registered").info);
     let (theta, theta_dot) = (x[2], dx[2]);
     let mut points = vec![("(x, y)", [dx[0], dx[1]], theta)];
     let delta = match id {

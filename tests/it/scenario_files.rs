@@ -19,7 +19,7 @@ fn tmp(name: &str) -> String {
 fn every_system_has_an_example_that_parses_and_runs() {
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
     for system in SYSTEMS {
-        let path = examples.join(format!("{}.toml", system.id()));
+        let path = examples.join(system.example);
         let mut s = scenario_file::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(s.system, system.id(), "{}", path.display());
         let text = std::fs::read_to_string(&path).unwrap();

@@ -1,6 +1,6 @@
 //! The segway (exercise 1.7), end to end.
 
-use analytic::{Params, checks, registry};
+use analytic::{Params, checks};
 use compare::Verdict;
 
 use crate::support::{BAND, assert_band, number, run_default, run_study, xval, xval_json};
@@ -52,7 +52,7 @@ fn eval_gives_the_hand_computed_accelerations() {
 
 #[test]
 fn the_x_form_has_a_typo_in_alphaddot_and_only_there() {
-    let spec = registry::find("segway").unwrap();
+    let spec = compare::registry::model("segway").unwrap();
     let d = checks::derivations(spec, &Params::defaults(spec.info), 1000, 9);
     let by = |name: &str| d.iter().find(|d| d.variant == name).unwrap();
     assert!(
@@ -140,7 +140,7 @@ fn bad_parameters_exit_2_naming_them() {
         ("servo-acceleration", "alpha=-1", "alpha"),
     ];
     for (system, param, name) in cases {
-        let n = registry::find(system).unwrap().info.n();
+        let n = compare::registry::model(system).unwrap().info.n();
         let state = vec!["0"; n].join(",");
         let out = xval(&["eval", system, "--state", &state, "--param", param]);
         let stderr = String::from_utf8_lossy(&out.stderr);

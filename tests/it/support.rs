@@ -2,7 +2,7 @@
 
 use std::process::{Command, Output};
 
-use analytic::{DynModel, Params, Stepper, registry};
+use analytic::{DynModel, Params, Stepper};
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 /// Runs the built `xval` binary.
@@ -26,7 +26,7 @@ pub fn xval_json(args: &[&str]) -> serde_json::Value {
 
 /// A model with default parameters and the given overrides.
 pub fn model(id: &str, overrides: &[(&str, f64)]) -> Box<dyn DynModel> {
-    let spec = registry::find(id).unwrap();
+    let spec = compare::registry::model(id).unwrap();
     let overrides: Vec<(String, f64)> =
         overrides.iter().map(|(k, v)| (k.to_string(), *v)).collect();
     spec.build(&Params::resolve(spec.info, &overrides).unwrap(), 0)

@@ -3,7 +3,7 @@
 //! and grip, the x–y path, and the default scenarios' divergence as regression values.
 
 use analytic::checks::derivations;
-use analytic::{Params, PlanarPath, registry};
+use analytic::{Params, PlanarPath};
 use compare::{RunOptions, SYSTEMS, Scenario, run};
 
 use crate::support::{xval, xval_json};
@@ -203,7 +203,7 @@ const BAD_PARAMS: &[(&str, &str, &[&str])] = &[
 #[test]
 fn bad_parameters_exit_2_naming_the_parameter() {
     for (system, param, needles) in BAD_PARAMS {
-        let n = registry::find(system).unwrap().info;
+        let n = compare::registry::model(system).unwrap().info;
         let zeros = vec!["0"; n.n()].join(",");
         let inputs = vec!["0"; n.m()].join(",");
         for args in [
@@ -228,7 +228,7 @@ fn bad_parameters_exit_2_naming_the_parameter() {
 
 #[test]
 fn the_printed_omni_form_disagrees_exactly_when_r_is_not_1() {
-    let spec = registry::find("omni-robot").unwrap();
+    let spec = compare::registry::model("omni-robot").unwrap();
     let d = derivations(spec, &Params::defaults(spec.info), 200, 7);
     assert_eq!(d.len(), 1);
     assert_eq!((d[0].variant, d[0].default), ("as-printed", "relation"));
@@ -251,7 +251,7 @@ fn the_printed_omni_form_disagrees_exactly_when_r_is_not_1() {
 
 #[test]
 fn the_loop_with_1_over_r_is_the_tank_model_and_the_printed_loop_is_not() {
-    let spec = registry::find("omni-tank").unwrap();
+    let spec = compare::registry::model("omni-tank").unwrap();
     let d = derivations(spec, &Params::defaults(spec.info), 200, 9);
     let agrees = |name: &str| d.iter().find(|x| x.variant == name).unwrap().agrees;
     assert!(agrees("loop"));

@@ -92,37 +92,37 @@ pub const TRAILER_MASS: f64 = 300.0;
 /// Width used for the trailer's inertia, m.
 pub const TRAILER_WIDTH: f64 = 1.5;
 
-/// The car's flavours.
-pub static CAR_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "axles' lateral velocity (and the front speed) set by impulses at each step",
-        joints: None,
-        build: |p, s| scene::<CarRig>(p, s, GripMode::Impulse),
-    },
-    Flavour {
-        name: "rail",
-        doc: "rear axle pin-slotted to a rail, front axle pinned to a rail moving at v",
-        joints: Some(Joints::Impulse),
-        build: |p, s| scene::<CarRig>(p, s, GripMode::Rail),
-    },
-];
+/// The car's `impulse` flavour.
+pub const CAR_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "axles' lateral velocity (and the front speed) set by impulses at each step",
+    joints: None,
+    build: |p, s| scene::<CarRig>(p, s, GripMode::Impulse),
+};
 
-/// The car-trailer's flavours.
-pub static CAR_TRAILER_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "the car's impulse grip, and the trailer axle's",
-        joints: None,
-        build: |p, s| scene::<CarTrailerRig>(p, s, GripMode::Impulse),
-    },
-    Flavour {
-        name: "rail",
-        doc: "the car's rails, and a pin-slot rail under the trailer axle",
-        joints: Some(Joints::Impulse),
-        build: |p, s| scene::<CarTrailerRig>(p, s, GripMode::Rail),
-    },
-];
+/// The car's `rail` flavour.
+pub const CAR_RAIL: Flavour = Flavour {
+    name: "rail",
+    doc: "rear axle pin-slotted to a rail, front axle pinned to a rail moving at v",
+    joints: Some(Joints::Impulse),
+    build: |p, s| scene::<CarRig>(p, s, GripMode::Rail),
+};
+
+/// The car-trailer's `impulse` flavour.
+pub const CAR_TRAILER_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "the car's impulse grip, and the trailer axle's",
+    joints: None,
+    build: |p, s| scene::<CarTrailerRig>(p, s, GripMode::Impulse),
+};
+
+/// The car-trailer's `rail` flavour.
+pub const CAR_TRAILER_RAIL: Flavour = Flavour {
+    name: "rail",
+    doc: "the car's rails, and a pin-slot rail under the trailer axle",
+    joints: Some(Joints::Impulse),
+    build: |p, s| scene::<CarTrailerRig>(p, s, GripMode::Rail),
+};
 
 fn unit(angle: f64) -> Vector {
     Vector::new(angle.cos(), angle.sin())

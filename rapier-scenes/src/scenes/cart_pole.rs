@@ -51,58 +51,60 @@ use crate::world::{
     Clock, UnwrappedAngle, compared_body, dof, new_world, rail, set_dofs, zero_multibody_damping,
 };
 
-/// The dynamic cart-pole's flavours.
-pub static CART_POLE_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "carriage on an impulse prismatic joint, tip on an impulse revolute joint (J = 1e-9·mℓ²)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(CartPoleScene::new(p, s, Joints::Impulse)?)),
-    },
-    Flavour {
-        name: "multibody",
-        doc: "ground → carriage (prismatic) → tip (revolute) multibody, damping zeroed",
-        joints: Some(Joints::Multibody),
-        build: |p, s| Ok(Box::new(CartPoleScene::new(p, s, Joints::Multibody)?)),
-    },
-];
+/// The dynamic cart-pole's `impulse` flavour.
+pub const CART_POLE_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "carriage on an impulse prismatic joint, tip on an impulse revolute joint (J = 1e-9·mℓ²)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(CartPoleScene::new(p, s, Joints::Impulse)?)),
+};
 
-/// The kinematic cart-pole's flavours.
-pub static KINEMATIC_FLAVOURS: &[Flavour] = &[Flavour {
+/// The dynamic cart-pole's `multibody` flavour.
+pub const CART_POLE_MULTIBODY: Flavour = Flavour {
+    name: "multibody",
+    doc: "ground → carriage (prismatic) → tip (revolute) multibody, damping zeroed",
+    joints: Some(Joints::Multibody),
+    build: |p, s| Ok(Box::new(CartPoleScene::new(p, s, Joints::Multibody)?)),
+};
+
+/// The kinematic cart-pole's `kinematic-carriage` flavour.
+pub const KINEMATIC_CARRIAGE: Flavour = Flavour {
     name: "kinematic-carriage",
     doc: "velocity-based kinematic carriage (speed ẋ + a·dt/2 per step), tip on an impulse joint",
     joints: Some(Joints::Impulse),
     build: |p, s| Ok(Box::new(KinematicCartPoleScene::new(p, s)?)),
-}];
+};
 
-/// The high-gain loop's flavours.
-pub static HIGH_GAIN_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "impulse joints; rail motor closes u = K(a − ẍ) per step: target ẋ₀ + a·dt, damping K/dt",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(HighGainScene::new(p, s, Joints::Impulse, false)?)),
+/// The high-gain loop's `impulse` flavour.
+pub const HIGH_GAIN_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "impulse joints; rail motor closes u = K(a − ẍ) per step: target ẋ₀ + a·dt, damping K/dt",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(HighGainScene::new(p, s, Joints::Impulse, false)?)),
+};
+
+/// The high-gain loop's `multibody` flavour.
+pub const HIGH_GAIN_MULTIBODY: Flavour = Flavour {
+    name: "multibody",
+    doc: "multibody; rail motor closes u = K(a − ẍ) per step: target ẋ₀ + a·dt, damping K/dt",
+    joints: Some(Joints::Multibody),
+    build: |p, s| {
+        Ok(Box::new(HighGainScene::new(
+            p,
+            s,
+            Joints::Multibody,
+            false,
+        )?))
     },
-    Flavour {
-        name: "multibody",
-        doc: "multibody; rail motor closes u = K(a − ẍ) per step: target ẋ₀ + a·dt, damping K/dt",
-        joints: Some(Joints::Multibody),
-        build: |p, s| {
-            Ok(Box::new(HighGainScene::new(
-                p,
-                s,
-                Joints::Multibody,
-                false,
-            )?))
-        },
-    },
-    Flavour {
-        name: "sampled",
-        doc: "impulse joints; force K(a − ẍ), ẍ from the previous step (diverges for K > M + m·sin²θ)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(HighGainScene::new(p, s, Joints::Impulse, true)?)),
-    },
-];
+};
+
+/// The high-gain loop's `sampled` flavour.
+pub const HIGH_GAIN_SAMPLED: Flavour = Flavour {
+    name: "sampled",
+    doc: "impulse joints; force K(a − ẍ), ẍ from the previous step (diverges for K > M + m·sin²θ)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(HighGainScene::new(p, s, Joints::Impulse, true)?)),
+};
 
 /// The joints holding the carriage and the tip.
 #[derive(Debug, Clone, Copy)]

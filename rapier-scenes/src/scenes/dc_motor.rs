@@ -12,20 +12,28 @@
 use analytic::systems::dc_motor::{DcMotor, DcMotorFan};
 
 use crate::flavour::Flavour;
-use crate::lockstep::flavours;
+use crate::lockstep;
 
-/// The motor's flavours.
-pub static DC_MOTOR_FLAVOURS: [Flavour; 2] = flavours::<DcMotor, 2, 2>(
+/// The motor's `impulse` flavour.
+pub const DC_MOTOR_IMPULSE: Flavour = lockstep::impulse::<DcMotor, 2, 2>(
     "rotor on an impulse revolute joint; torque K_phi·i − ρω − T_r held per step, current \
      advanced exactly in lockstep",
+);
+
+/// The motor's `multibody` flavour.
+pub const DC_MOTOR_MULTIBODY: Flavour = lockstep::multibody::<DcMotor, 2, 2>(
     "rotor as a multibody link (damping zeroed); torque held per step, current advanced \
      exactly in lockstep",
 );
 
-/// The motor-with-fan's flavours.
-pub static DC_MOTOR_FAN_FLAVOURS: [Flavour; 2] = flavours::<DcMotorFan, 2, 1>(
+/// The motor-with-fan's `impulse` flavour.
+pub const DC_MOTOR_FAN_IMPULSE: Flavour = lockstep::impulse::<DcMotorFan, 2, 1>(
     "rotor on an impulse revolute joint; torque K_phi·i − ρω − αω² held per step, current \
      advanced exactly in lockstep",
+);
+
+/// The motor-with-fan's `multibody` flavour.
+pub const DC_MOTOR_FAN_MULTIBODY: Flavour = lockstep::multibody::<DcMotorFan, 2, 1>(
     "rotor as a multibody link (damping zeroed); torque held per step, current advanced \
      exactly in lockstep",
 );

@@ -26,21 +26,21 @@ use crate::world::{Clock, compared_body, new_world, rail};
 /// Damping factor of the velocity motor, 1/s: a 1 ms time constant, a stiff servo.
 pub const MOTOR_FACTOR: f64 = 1000.0;
 
-/// The integrator's flavours.
-pub static INTEGRATOR_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "kinematic",
-        doc: "velocity-based kinematic body, velocity = u (exactly ẋ = u)",
-        joints: None,
-        build: |_, s| Ok(Box::new(IntegratorScene::new(s, Drive::Kinematic)?)),
-    },
-    Flavour {
-        name: "velocity-motor",
-        doc: "1 kg body on a prismatic joint, velocity motor target u, factor 1000/s",
-        joints: Some(Joints::Impulse),
-        build: |_, s| Ok(Box::new(IntegratorScene::new(s, Drive::Motor)?)),
-    },
-];
+/// The integrator's `kinematic` flavour.
+pub const INTEGRATOR_KINEMATIC: Flavour = Flavour {
+    name: "kinematic",
+    doc: "velocity-based kinematic body, velocity = u (exactly ẋ = u)",
+    joints: None,
+    build: |_, s| Ok(Box::new(IntegratorScene::new(s, Drive::Kinematic)?)),
+};
+
+/// The integrator's `velocity-motor` flavour.
+pub const INTEGRATOR_VELOCITY_MOTOR: Flavour = Flavour {
+    name: "velocity-motor",
+    doc: "1 kg body on a prismatic joint, velocity motor target u, factor 1000/s",
+    joints: Some(Joints::Impulse),
+    build: |_, s| Ok(Box::new(IntegratorScene::new(s, Drive::Motor)?)),
+};
 
 /// How the body's velocity follows the input.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -29,33 +29,35 @@ use crate::world::{Clock, compared_body, new_world, rail};
 /// Distance between the carriages at rest, m (any positive value: only `q₂ − q₁` matters).
 pub const GAP: f64 = 1.0;
 
-/// The mass-spring system's flavours.
-pub static MASS_SPRING_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "explicit-forces",
-        doc: "two carriages on prismatic joints, springs and friction as user forces held per step",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(MassSpringScene::new(p, s, Realisation::Explicit)?)),
+/// The mass-spring system's `explicit-forces` flavour.
+pub const MASS_SPRING_EXPLICIT_FORCES: Flavour = Flavour {
+    name: "explicit-forces",
+    doc: "two carriages on prismatic joints, springs and friction as user forces held per step",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(MassSpringScene::new(p, s, Realisation::Explicit)?)),
+};
+
+/// The mass-spring system's `motor-spring` flavour.
+pub const MASS_SPRING_MOTOR_SPRING: Flavour = Flavour {
+    name: "motor-spring",
+    doc: "springs and friction as joint motors and a spring joint (implicit, per substep)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(MassSpringScene::new(p, s, Realisation::Motor)?)),
+};
+
+/// The mass-spring system's `linear-damping` flavour.
+pub const MASS_SPRING_LINEAR_DAMPING: Flavour = Flavour {
+    name: "linear-damping",
+    doc: "springs as user forces, friction as Rapier's linear_damping α/m (v ← v/(1 + dt·c))",
+    joints: Some(Joints::Impulse),
+    build: |p, s| {
+        Ok(Box::new(MassSpringScene::new(
+            p,
+            s,
+            Realisation::LinearDamping,
+        )?))
     },
-    Flavour {
-        name: "motor-spring",
-        doc: "springs and friction as joint motors and a spring joint (implicit, per substep)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(MassSpringScene::new(p, s, Realisation::Motor)?)),
-    },
-    Flavour {
-        name: "linear-damping",
-        doc: "springs as user forces, friction as Rapier's linear_damping α/m (v ← v/(1 + dt·c))",
-        joints: Some(Joints::Impulse),
-        build: |p, s| {
-            Ok(Box::new(MassSpringScene::new(
-                p,
-                s,
-                Realisation::LinearDamping,
-            )?))
-        },
-    },
-];
+};
 
 /// How springs and friction are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -29,37 +29,37 @@ use crate::world::{UnwrappedAngle, compared_body};
 /// Mass of the chassis, kg (a small robot; the kinematic model has no mass).
 pub const OMNI_MASS: f64 = 5.0;
 
-/// The omni robot's flavours.
-pub static OMNI_ROBOT_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "wheel drive velocities set by impulses at the start of each step",
-        joints: None,
-        build: |p, s| scene::<OmniRig>(p, s, GripMode::Impulse),
-    },
-    Flavour {
-        name: "rail",
-        doc: "each wheel pin-slotted to a kinematic rail moving at r·ω_i·i_i, re-posed each step",
-        joints: Some(Joints::Impulse),
-        build: |p, s| scene::<OmniRig>(p, s, GripMode::Rail),
-    },
-];
+/// The omni robot's `impulse` flavour.
+pub const OMNI_ROBOT_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "wheel drive velocities set by impulses at the start of each step",
+    joints: None,
+    build: |p, s| scene::<OmniRig>(p, s, GripMode::Impulse),
+};
 
-/// The tank loop's flavours: the omni robot's, under the controller.
-pub static OMNI_TANK_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "the omni robot (impulse flavour) under the loop ω = (1/r)·A(θ)·(v cos θ, v sin θ, u1)",
-        joints: None,
-        build: |p, s| scene::<OmniTankRig>(p, s, GripMode::Impulse),
-    },
-    Flavour {
-        name: "rail",
-        doc: "the omni robot (rail flavour) under the loop ω = (1/r)·A(θ)·(v cos θ, v sin θ, u1)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| scene::<OmniTankRig>(p, s, GripMode::Rail),
-    },
-];
+/// The omni robot's `rail` flavour.
+pub const OMNI_ROBOT_RAIL: Flavour = Flavour {
+    name: "rail",
+    doc: "each wheel pin-slotted to a kinematic rail moving at r·ω_i·i_i, re-posed each step",
+    joints: Some(Joints::Impulse),
+    build: |p, s| scene::<OmniRig>(p, s, GripMode::Rail),
+};
+
+/// The tank loop's `impulse` flavour: the omni robot's, under the controller.
+pub const OMNI_TANK_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "the omni robot (impulse flavour) under the loop ω = (1/r)·A(θ)·(v cos θ, v sin θ, u1)",
+    joints: None,
+    build: |p, s| scene::<OmniTankRig>(p, s, GripMode::Impulse),
+};
+
+/// The tank loop's `rail` flavour: the omni robot's, under the controller.
+pub const OMNI_TANK_RAIL: Flavour = Flavour {
+    name: "rail",
+    doc: "the omni robot (rail flavour) under the loop ω = (1/r)·A(θ)·(v cos θ, v sin θ, u1)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| scene::<OmniTankRig>(p, s, GripMode::Rail),
+};
 
 /// The omni robot's chassis and wheels.
 pub struct OmniRig {

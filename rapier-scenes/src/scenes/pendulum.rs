@@ -39,43 +39,43 @@ use crate::world::{
 /// Angular inertia of the impulse-joint bob about its centre, as a fraction of `mℓ²`.
 pub const IMPULSE_BOB_INERTIA: f64 = 1e-9;
 
-/// The pendulum's flavours.
-pub static PENDULUM_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "bob held by an impulse revolute joint (maximal coordinates, J = 1e-9·mℓ²)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Impulse)?)),
-    },
-    Flavour {
-        name: "multibody",
-        doc: "bob as a multibody link (reduced coordinates, damping zeroed)",
-        joints: Some(Joints::Multibody),
-        build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Multibody)?)),
-    },
-];
+/// The pendulum's `impulse` flavour.
+pub const PENDULUM_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "bob held by an impulse revolute joint (maximal coordinates, J = 1e-9·mℓ²)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Impulse)?)),
+};
 
-/// The Hamiltonian pendulum's flavours: the pendulum's, through `p = mℓ²q̇`.
-pub static HAMILTON_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "the pendulum's impulse scene through p = mℓ²q̇",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s, Joints::Impulse)?)),
+/// The pendulum's `multibody` flavour.
+pub const PENDULUM_MULTIBODY: Flavour = Flavour {
+    name: "multibody",
+    doc: "bob as a multibody link (reduced coordinates, damping zeroed)",
+    joints: Some(Joints::Multibody),
+    build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Multibody)?)),
+};
+
+/// The Hamiltonian pendulum's `impulse` flavour: the pendulum's, through `p = mℓ²q̇`.
+pub const HAMILTON_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "the pendulum's impulse scene through p = mℓ²q̇",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s, Joints::Impulse)?)),
+};
+
+/// The Hamiltonian pendulum's `multibody` flavour: the pendulum's, through `p = mℓ²q̇`.
+pub const HAMILTON_MULTIBODY: Flavour = Flavour {
+    name: "multibody",
+    doc: "the pendulum's multibody scene through p = mℓ²q̇",
+    joints: Some(Joints::Multibody),
+    build: |p, s| {
+        Ok(Box::new(HamiltonPendulumScene::new(
+            p,
+            s,
+            Joints::Multibody,
+        )?))
     },
-    Flavour {
-        name: "multibody",
-        doc: "the pendulum's multibody scene through p = mℓ²q̇",
-        joints: Some(Joints::Multibody),
-        build: |p, s| {
-            Ok(Box::new(HamiltonPendulumScene::new(
-                p,
-                s,
-                Joints::Multibody,
-            )?))
-        },
-    },
-];
+};
 
 /// The pendulum of exercise 1.4 in Rapier, state `(q, q̇)`, input torque `u`.
 pub struct PendulumScene {

@@ -15,12 +15,16 @@
 use analytic::systems::pneumatic_cylinder::PneumaticCylinder;
 
 use crate::flavour::Flavour;
-use crate::lockstep::flavours;
+use crate::lockstep;
 
-/// The cylinder's flavours.
-pub static PNEUMATIC_CYLINDER_FLAVOURS: [Flavour; 2] = flavours::<PneumaticCylinder, 3, 1>(
+/// The cylinder's `impulse` flavour.
+pub const PNEUMATIC_CYLINDER_IMPULSE: Flavour = lockstep::impulse::<PneumaticCylinder, 3, 1>(
     "piston on an impulse prismatic joint; force p·a − k·z held per step, pressure advanced \
      exactly in lockstep",
+);
+
+/// The cylinder's `multibody` flavour.
+pub const PNEUMATIC_CYLINDER_MULTIBODY: Flavour = lockstep::multibody::<PneumaticCylinder, 3, 1>(
     "piston as a multibody prismatic link (damping zeroed); force held per step, pressure \
-     advanced exactly in lockstep",
+         advanced exactly in lockstep",
 );

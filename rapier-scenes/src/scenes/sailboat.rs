@@ -45,21 +45,21 @@ pub const RIG_FRACTION: f64 = 1e-3;
 /// Damping of the sail's and rudder's velocity motors (force-based), N·m·s/rad.
 pub const MOTOR_DAMPING: f64 = 1e8;
 
-/// The sailboat's flavours.
-pub static SAILBOAT_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "keel: lateral velocity (relative to the drift) cancelled by impulses each step",
-        joints: None,
-        build: |p, s| scene::<SailboatRig>(p, s, GripMode::Impulse),
-    },
-    Flavour {
-        name: "rail",
-        doc: "keel: G pin-slotted to a rail drifting at (0, −βV), re-posed each step",
-        joints: Some(Joints::Impulse),
-        build: |p, s| scene::<SailboatRig>(p, s, GripMode::Rail),
-    },
-];
+/// The sailboat's `impulse` flavour.
+pub const SAILBOAT_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "keel: lateral velocity (relative to the drift) cancelled by impulses each step",
+    joints: None,
+    build: |p, s| scene::<SailboatRig>(p, s, GripMode::Impulse),
+};
+
+/// The sailboat's `rail` flavour.
+pub const SAILBOAT_RAIL: Flavour = Flavour {
+    name: "rail",
+    doc: "keel: G pin-slotted to a rail drifting at (0, −βV), re-posed each step",
+    joints: Some(Joints::Impulse),
+    build: |p, s| scene::<SailboatRig>(p, s, GripMode::Rail),
+};
 
 /// A sailboat scene whose motors have damping `motor_damping` (for a gain sweep).
 pub fn with_motor_damping(

@@ -29,27 +29,29 @@ use crate::world::{
     Clock, compared_body, dof, new_world, rail, set_dof_damping, set_dofs, zero_multibody_damping,
 };
 
-/// The second-order system's flavours.
-pub static SECOND_ORDER_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "explicit-forces",
-        doc: "unit mass on a prismatic joint, spring and damper as user forces held per step",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Explicit)?)),
-    },
-    Flavour {
-        name: "motor-spring",
-        doc: "spring and damper as the prismatic joint's position motor (implicit, per substep)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Motor)?)),
-    },
-    Flavour {
-        name: "multibody-spring",
-        doc: "multibody link with the joint's passive spring and DoF damping (backward Euler)",
-        joints: Some(Joints::Multibody),
-        build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Multibody)?)),
-    },
-];
+/// The second-order system's `explicit-forces` flavour.
+pub const SECOND_ORDER_EXPLICIT_FORCES: Flavour = Flavour {
+    name: "explicit-forces",
+    doc: "unit mass on a prismatic joint, spring and damper as user forces held per step",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Explicit)?)),
+};
+
+/// The second-order system's `motor-spring` flavour.
+pub const SECOND_ORDER_MOTOR_SPRING: Flavour = Flavour {
+    name: "motor-spring",
+    doc: "spring and damper as the prismatic joint's position motor (implicit, per substep)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Motor)?)),
+};
+
+/// The second-order system's `multibody-spring` flavour.
+pub const SECOND_ORDER_MULTIBODY_SPRING: Flavour = Flavour {
+    name: "multibody-spring",
+    doc: "multibody link with the joint's passive spring and DoF damping (backward Euler)",
+    joints: Some(Joints::Multibody),
+    build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Multibody)?)),
+};
 
 /// How the spring and the damper are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

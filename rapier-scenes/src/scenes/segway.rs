@@ -44,21 +44,21 @@ pub const TINY_INERTIA: f64 = 1e-9;
 /// Half-length of the ground, m: far beyond where any scenario rolls.
 const GROUND_HALF_LENGTH: f64 = 1.0e4;
 
-/// The segway's flavours.
-pub static SEGWAY_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "contact",
-        doc: "disk collider on a ground collider, friction 1 (rolling from friction), body on an impulse pin",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(SegwayScene::new(p, s, Joints::Impulse)?)),
-    },
-    Flavour {
-        name: "coupled",
-        doc: "multibody slider → wheel, body; no-slip x_A = −aα as a DoF coupling",
-        joints: Some(Joints::Multibody),
-        build: |p, s| Ok(Box::new(SegwayScene::new(p, s, Joints::Multibody)?)),
-    },
-];
+/// The segway's `contact` flavour.
+pub const SEGWAY_CONTACT: Flavour = Flavour {
+    name: "contact",
+    doc: "disk collider on a ground collider, friction 1 (rolling from friction), body on an impulse pin",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(SegwayScene::new(p, s, Joints::Impulse)?)),
+};
+
+/// The segway's `coupled` flavour.
+pub const SEGWAY_COUPLED: Flavour = Flavour {
+    name: "coupled",
+    doc: "multibody slider → wheel, body; no-slip x_A = −aα as a DoF coupling",
+    joints: Some(Joints::Multibody),
+    build: |p, s| Ok(Box::new(SegwayScene::new(p, s, Joints::Multibody)?)),
+};
 
 /// The multibody joints of scene B.
 #[derive(Debug, Clone, Copy)]

@@ -34,37 +34,37 @@ use crate::flavour::Flavour;
 use crate::settings::{EngineSettings, Joints};
 use crate::world::{Clock, UnwrappedAngle, compared_body, new_world};
 
-/// The position servo's flavours.
-pub static POSITION_FLAVOURS: &[Flavour] = &[Flavour {
+/// The position servo's `motor` flavour.
+pub const POSITION_MOTOR: Flavour = Flavour {
     name: "motor",
     doc: "revolute joint motor: target angle w, stiffness k, damping α (force-based, implicit)",
     joints: Some(Joints::Impulse),
     build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Position)?)),
-}];
+};
 
-/// The velocity servo's flavours.
-pub static VELOCITY_FLAVOURS: &[Flavour] = &[Flavour {
+/// The velocity servo's `motor` flavour.
+pub const VELOCITY_MOTOR: Flavour = Flavour {
     name: "motor",
     doc: "revolute joint motor: target speed kw/(k + α), damping k + α (force-based, implicit)",
     joints: Some(Joints::Impulse),
     build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Velocity)?)),
-}];
+};
 
-/// The acceleration servo's flavours.
-pub static ACCELERATION_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "motor",
-        doc: "revolute joint motor closing u = k(w − ẍ) over each step: target ẋ₀ + w·dt, damping k/dt",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Acceleration)?)),
-    },
-    Flavour {
-        name: "sampled",
-        doc: "torque u = k(w − ẍ) with ẍ from the previous step's velocity change (diverges for k > J)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::SampledAcceleration)?)),
-    },
-];
+/// The acceleration servo's `motor` flavour.
+pub const ACCELERATION_MOTOR: Flavour = Flavour {
+    name: "motor",
+    doc: "revolute joint motor closing u = k(w − ẍ) over each step: target ẋ₀ + w·dt, damping k/dt",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Acceleration)?)),
+};
+
+/// The acceleration servo's `sampled` flavour.
+pub const ACCELERATION_SAMPLED: Flavour = Flavour {
+    name: "sampled",
+    doc: "torque u = k(w − ẍ) with ẍ from the previous step's velocity change (diverges for k > J)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::SampledAcceleration)?)),
+};
 
 /// Which servo, and how its loop is closed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -30,21 +30,21 @@ use crate::world::{UnwrappedAngle, compared_body};
 /// Mass of the chassis, kg (a small tracked robot; the book's model has no mass).
 pub const TANK_MASS: f64 = 20.0;
 
-/// The tank's flavours.
-pub static TANK_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "crawlers' lateral velocity cancelled by impulses at the start of each step",
-        joints: None,
-        build: |p, s| scene::<TankRig>(p, s, GripMode::Impulse),
-    },
-    Flavour {
-        name: "rail",
-        doc: "each crawler pin-slotted to a rail along its heading, re-posed each step",
-        joints: Some(Joints::Impulse),
-        build: |p, s| scene::<TankRig>(p, s, GripMode::Rail),
-    },
-];
+/// The tank's `impulse` flavour.
+pub const TANK_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "crawlers' lateral velocity cancelled by impulses at the start of each step",
+    joints: None,
+    build: |p, s| scene::<TankRig>(p, s, GripMode::Impulse),
+};
+
+/// The tank's `rail` flavour.
+pub const TANK_RAIL: Flavour = Flavour {
+    name: "rail",
+    doc: "each crawler pin-slotted to a rail along its heading, re-posed each step",
+    joints: Some(Joints::Impulse),
+    build: |p, s| scene::<TankRig>(p, s, GripMode::Rail),
+};
 
 /// The tank's chassis and crawlers.
 pub struct TankRig {

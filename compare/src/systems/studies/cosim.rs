@@ -359,18 +359,21 @@ const COUPLING_ORDER: (f64, f64) = (0.9, 1.7);
 /// 1e-9 leaves room for round-off over long runs, not for any model error.
 const ENGINE_AGREEMENT: f64 = 1e-9;
 
-/// The pneumatic cylinder's invariants with no flow: `p·z` and `E` along every side.
-pub(crate) fn pneumatic_invariants(quick: bool) -> Result<StudyResult, ScenarioError> {
+/// The pneumatic cylinder's invariants with no flow: `p·z` and `E` along every side (its
+/// Rapier `flavours`, impulse then multibody).
+pub(crate) fn pneumatic_invariants(
+    flavours: &[Flavour],
+    quick: bool,
+) -> Result<StudyResult, ScenarioError> {
     use analytic::systems::pneumatic_cylinder::PneumaticCylinder;
-    use rapier_scenes::scenes::pneumatic_cylinder::PNEUMATIC_CYLINDER_FLAVOURS;
 
-    let mut scenario = super::pneumatic_cylinder();
+    let mut scenario = Scenario::default_for("pneumatic-cylinder")?;
     if quick {
         scenario.horizon /= 10.0;
     }
     let resolved = scenario.resolve()?;
     let model = PneumaticCylinder::from_params(&resolved.params);
-    let mut steppers = sides::<PneumaticCylinder, 3, 1>(&resolved, &PNEUMATIC_CYLINDER_FLAVOURS)?;
+    let mut steppers = sides::<PneumaticCylinder, 3, 1>(&resolved, flavours)?;
     let x0 = &resolved.initial_state;
     let pz0 = x0[0] * x0[2];
     let e0 = model.isothermal_energy(x0[0], x0[1], x0[2]);

@@ -7,7 +7,7 @@ use analytic::formulations::fibonacci_recurrence::Recurrence;
 use analytic::formulations::rabbit_farm::RabbitFarm;
 use analytic::maxplus::{EPSILON, Matrix, eventual_periodicity};
 use analytic::systems::fibonacci::EXACT_LIMIT;
-use analytic::{Method, Params, StepError, Stepper, registry};
+use analytic::{Method, Params, StepError, Stepper};
 
 use crate::error::ScenarioError;
 use crate::study::{Cell, StudyResult};
@@ -77,7 +77,7 @@ struct Formulation {
 /// predicted from exact `u128` Fibonacci numbers.
 pub(crate) fn exactness(_quick: bool) -> Result<StudyResult, ScenarioError> {
     let fib = fibonacci_numbers(LAST as usize + 2);
-    let spec = registry::find("fibonacci")?;
+    let spec = crate::registry::model("fibonacci")?;
     let model = spec.build(&Params::defaults(spec.info), 0)?;
     // Predictions: x(k) = (F(k−1), F(k)) leaves [0, 2^53] when F(k) does; the recurrence needs
     // y(k+1) = F(k+2) to hold x(k); the farm needs room for y(k) = F(k+1) couples.

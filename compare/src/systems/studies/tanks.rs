@@ -6,6 +6,7 @@ use analytic::systems::three_tanks::ThreeTanks;
 use analytic::{Method, Signal, Stepper, Tolerance};
 
 use crate::error::ScenarioError;
+use crate::scenario::Scenario;
 use crate::stats::{fit_loglog, max_abs_diff};
 use crate::study::{Cell, StudyResult};
 
@@ -65,7 +66,7 @@ pub(crate) fn equilibria(quick: bool) -> Result<StudyResult, ScenarioError> {
     let mut findings = Vec::new();
     let horizon = if quick { 1500.0 } else { 3000.0 };
     for u in INFLOWS {
-        let mut scenario = super::three_tanks();
+        let mut scenario = Scenario::default_for("three-tanks")?;
         scenario.input = u.map(|value| Signal::Constant { value }).to_vec();
         scenario.horizon = horizon;
         scenario.engine.dt = 10.0;
@@ -193,7 +194,7 @@ fn order_error(
     dt: f64,
     reference: Tolerance,
 ) -> Result<f64, ScenarioError> {
-    let mut scenario = super::three_tanks();
+    let mut scenario = Scenario::default_for("three-tanks")?;
     scenario.initial_state = start.to_vec();
     scenario.horizon = ORDER_HORIZON;
     scenario.engine.dt = dt;

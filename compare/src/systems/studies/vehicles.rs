@@ -8,205 +8,15 @@
 //! wheeled system, the tank's grip as a high-gain servo force, the sailboat's motor gain, and
 //! the omni robot's scene under the book's printed tank loop.
 
-use analytic::Signal;
-use rapier_scenes::EngineSettings;
 use rapier_scenes::grip::GripMode;
 use rapier_scenes::scenes::tank::TankRig;
 
-use super::scenario;
 use crate::error::ScenarioError;
 use crate::local::{FINE_LADDER, LocalFlavour, LocalSpec, local};
 use crate::run::{RunOptions, RunReport, run, run_with};
-use crate::scenario::{Scenario, Tolerances};
+use crate::scenario::Scenario;
 use crate::stats::{LogLogFit, fit_loglog};
-use crate::study::{Cell, Study, StudyResult};
-
-fn sine(amplitude: f64, frequency: f64, offset: f64) -> Signal {
-    Signal::Sine {
-        amplitude,
-        frequency,
-        phase: 0.0,
-        offset,
-    }
-}
-
-/// `amplitude·cos(2π·frequency·t)`: a rate whose integral swings symmetrically about zero.
-fn cosine(amplitude: f64, frequency: f64) -> Signal {
-    Signal::Sine {
-        amplitude,
-        frequency,
-        phase: std::f64::consts::FRAC_PI_2,
-        offset: 0.0,
-    }
-}
-
-/// From rest at the origin, the wheels at `ω = (5 + 10 sin(2π·0.1 t), −8, 3 ± 4)` rad/s
-/// (square wave of period 5 s) for 20 s: the robot translates and turns at once, along loops.
-pub fn omni_robot() -> Scenario {
-    scenario(
-        "omni-robot",
-        &[0.0, 0.0, 0.0],
-        vec![
-            sine(10.0, 0.1, 5.0),
-            Signal::Constant { value: -8.0 },
-            Signal::Square {
-                amplitude: 4.0,
-                period: 5.0,
-                duty: 0.5,
-                offset: 3.0,
-            },
-        ],
-        20.0,
-        EngineSettings::default(),
-        OMNI_ROBOT_TOLERANCES,
-    )
-}
-
-/// ≥ 3× the measured max state error (`xval run <id> --flavour impulse|rail`): impulse 2.61e-2,
-/// rail 1.01e-1 (x, y, θ; the rail's three coupled pin-slots converge slowly in one PGS pass per
-/// substep).
-const OMNI_ROBOT_TOLERANCES: Tolerances = Tolerances {
-    state: 0.35,
-    energy: None,
-    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-};
-
-/// Moving at 0.5 m/s, turning at `u1 = 0.8 sin(2π·0.1 t)` rad/s (left by up to 2.5 rad and
-/// back, twice) while accelerating and braking at `u2 = ±0.1` m/s² (square wave of period 8 s)
-/// for 20 s.
-pub fn omni_tank() -> Scenario {
-    scenario(
-        "omni-tank",
-        &[0.0, 0.0, 0.0, 0.5],
-        vec![
-            sine(0.8, 0.1, 0.0),
-            Signal::Square {
-                amplitude: 0.1,
-                period: 8.0,
-                duty: 0.5,
-                offset: 0.0,
-            },
-        ],
-        20.0,
-        EngineSettings::default(),
-        OMNI_TANK_TOLERANCES,
-    )
-}
-
-/// ≥ 3× the measured max state error (`xval run <id> --flavour impulse|rail`): impulse 2.18e-2,
-/// rail 2.38e-1.
-const OMNI_TANK_TOLERANCES: Tolerances = Tolerances {
-    state: 0.75,
-    energy: None,
-    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-};
-
-/// Both crawlers at 1 m/s, then driven in opposition, `u1 = −u2 = 1.5 sin(2π·0.1 t)` rad/s²
-/// (crawler accelerations ±0.15 m/s²) for 20 s: the tank turns right ever more sharply and
-/// back, its turn rate swinging between 0 and −1.9 rad/s, twice (loops).
-pub fn tank() -> Scenario {
-    scenario(
-        "tank",
-        &[0.0, 0.0, 0.0, 1.0, 1.0],
-        vec![sine(1.5, 0.1, 0.0), sine(-1.5, 0.1, 0.0)],
-        20.0,
-        EngineSettings::default(),
-        TANK_TOLERANCES,
-    )
-}
-
-/// ≥ 3× the measured max state error (`xval run <id> --flavour impulse|rail`): impulse 5.43e-1,
-/// rail 5.43e-1 (the same to 1e-15: one contact at the centre of mass, no lateral force).
-const TANK_TOLERANCES: Tolerances = Tolerances {
-    state: 1.7,
-    energy: None,
-    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-};
-
-/// The inputs of both cars: steering `δ̇ = 0.3 cos(2π·0.1 t)` rad/s, so that
-/// `δ = 0.48 sin(2π·0.1 t)` rad, and `u1 = 0.5 sin(2π·0.2 t)` m/s², the speed wavering by
-/// ±0.4 m/s.
-fn car_inputs() -> Vec<Signal> {
-    vec![sine(0.5, 0.2, 0.0), cosine(0.3, 0.1)]
-}
-
-/// At 5 m/s with the wheels straight, steering `δ̇ = 0.3 cos(2π·0.1 t)` rad/s and accelerating
-/// `u1 = 0.5 sin(2π·0.2 t)` m/s² for 20 s: a slalom of two turns each way.
-pub fn car() -> Scenario {
-    scenario(
-        "car",
-        &[0.0, 0.0, 0.0, 5.0, 0.0],
-        car_inputs(),
-        20.0,
-        EngineSettings::default(),
-        CAR_TOLERANCES,
-    )
-}
-
-/// ≥ 3× the measured max state error (`xval run <id> --flavour impulse|rail`): rail 1.731e-1,
-/// impulse 7.107e-3. (6.25e-2 and 1.30e-1 before the impulses were re-applied after each step
-/// and the steering rate set at each step's start; then 1.728e-1 and 1.731e-1, one shared
-/// first-order error — the yaw rate of the start of the step, the rear axle along its tangent
-/// rather than its chord, the free chassis' straight centre-of-mass path — which the impulse
-/// flavour no longer makes: each step starts at the twist the book gives over it.)
-const CAR_TOLERANCES: Tolerances = Tolerances {
-    state: 0.55,
-    energy: None,
-    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-};
-
-/// The car's slalom (same inputs) with the trailer in line behind it.
-pub fn car_trailer() -> Scenario {
-    scenario(
-        "car-trailer",
-        &[0.0, 0.0, 0.0, 0.0, 5.0, 0.0],
-        car_inputs(),
-        20.0,
-        EngineSettings::default(),
-        CAR_TRAILER_TOLERANCES,
-    )
-}
-
-/// ≥ 3× the measured max state error (`xval run <id> --flavour impulse|rail`): impulse 1.140e-1
-/// (2.176e-1 before the car's steps started at the book's twist; the trailer's axle still
-/// starts at its constraint of the start pose: `θ_r`'s error 1.19e-2, 16× the car's `θ`'s;
-/// starting it along its chord too, measured, brings `θ_r` to 4.7e-3 but the max error to
-/// 1.16e-1: what remains is the car's own `x`, `y`, `θ` — 4.2e-3 in `θ` against 9.2e-4 without
-/// the trailer — the hitch's pull within the free step), rail 1.731e-1.
-const CAR_TRAILER_TOLERANCES: Tolerances = Tolerances {
-    state: 0.7,
-    energy: None,
-    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-};
-
-/// Heading east at 1 m/s across the wind (which blows towards −y), sail out at δv = 0.7 rad,
-/// rudder put over by `δ̇g = 0.1 sin(2π·0.05 t)` rad/s (`δg = 0.64·sin²(π·0.05 t)`, up to
-/// 0.64 rad and back, three times) and the sail eased by `δ̇v = 0.05 sin(2π·0.025 t)` rad/s
-/// (δv from 0.7 to 1.34 rad and back), for 60 s, at the author's parameters.
-///
-/// (Not the symmetric `cos` rates of the cars: with `δ̇g = 0.1 cos(2π·0.05 t)` the boat's
-/// trajectory is so sensitive that the engines' 1.3e-2 rad errors in the sail and rudder
-/// angles grow to 11.6 m at dt = 1/60 s, 5.2 m at 1/120, 2.3 m at 1/240, while semi-implicit
-/// Euler stays within 9e-2 m: measured with `xval run sailboat --flavour rail --dt …`
-/// and that input.)
-pub fn sailboat() -> Scenario {
-    scenario(
-        "sailboat",
-        &[0.0, 0.0, 0.0, 0.7, 0.0, 1.0, 0.0],
-        vec![sine(0.05, 0.025, 0.0), sine(0.1, 0.05, 0.0)],
-        60.0,
-        EngineSettings::default(),
-        SAILBOAT_TOLERANCES,
-    )
-}
-
-/// ≥ 3× the measured max state error (`xval run <id> --flavour impulse|rail`): impulse 1.68e-1,
-/// rail 9.85e-2.
-const SAILBOAT_TOLERANCES: Tolerances = Tolerances {
-    state: 0.55,
-    energy: None,
-    accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-};
+use crate::study::{Cell, StudyResult};
 
 // ---------------------------------------------------------------------------------------------
 // Studies
@@ -402,82 +212,26 @@ fn grip_order(system: &'static str, quick: bool) -> Result<StudyResult, Scenario
 }
 
 /// [`grip_order`] of each system, as the [`Study`] function pointers need.
-fn omni_robot_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn omni_robot_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
     grip_order("omni-robot", quick)
 }
-fn tank_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn tank_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
     grip_order("tank", quick)
 }
-fn car_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn car_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
     grip_order("car", quick)
 }
-fn car_trailer_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn car_trailer_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
     grip_order("car-trailer", quick)
 }
-fn sailboat_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn sailboat_grip(quick: bool) -> Result<StudyResult, ScenarioError> {
     grip_order("sailboat", quick)
 }
 
-const GRIP_TITLE: &str =
+pub(crate) const GRIP_TITLE: &str =
     "No-slip constraint by impulses or by a rail joint: convergence as dt shrinks";
 
-/// The convergence study of the omni robot's wheel constraints.
-pub static OMNI_ROBOT_STUDIES: &[Study] = &[Study {
-    name: "grip-order",
-    title: GRIP_TITLE,
-    run: omni_robot_grip,
-}];
-
-/// The tank's studies: convergence of its grip, and its grip as a high-gain servo force.
-pub static TANK_STUDIES: &[Study] = &[
-    Study {
-        name: "grip-order",
-        title: GRIP_TITLE,
-        run: tank_grip,
-    },
-    Study {
-        name: "servo-gain",
-        title: SERVO_TITLE,
-        run: tank_servo_gain,
-    },
-];
-
-/// The car's convergence study.
-pub static CAR_STUDIES: &[Study] = &[Study {
-    name: "grip-order",
-    title: GRIP_TITLE,
-    run: car_grip,
-}];
-
-/// The car-trailer's convergence study.
-pub static CAR_TRAILER_STUDIES: &[Study] = &[Study {
-    name: "grip-order",
-    title: GRIP_TITLE,
-    run: car_trailer_grip,
-}];
-
-/// The sailboat's studies: convergence of its keel, and the gain of its sail motor.
-pub static SAILBOAT_STUDIES: &[Study] = &[
-    Study {
-        name: "grip-order",
-        title: GRIP_TITLE,
-        run: sailboat_grip,
-    },
-    Study {
-        name: "motor-gain",
-        title: MOTOR_TITLE,
-        run: sailboat_motor_gain,
-    },
-];
-
-/// The tank loop's study: the book's printed controller on the scene.
-pub static OMNI_TANK_STUDIES: &[Study] = &[Study {
-    name: "printed-loop",
-    title: LOOP_TITLE,
-    run: omni_tank_printed_loop,
-}];
-
-const SERVO_TITLE: &str =
+pub(crate) const SERVO_TITLE: &str =
     "Tank grip as a high-gain lateral servo force (§1.3): error against the gain, dt = 1/60 s";
 
 /// Servo gains of the tank study, 1/s: `gain·dt` from 1/32 to 1 (dead-beat) at dt = 1/60 s,
@@ -489,7 +243,7 @@ const SERVO_GAINS: [f64; 7] = [1.875, 3.75, 7.5, 15.0, 30.0, 60.0, 150.0];
 /// (where the force cancels the slip of the start of the step by its end, the impulse flavour's
 /// regime); beyond `2/dt` the explicit force overshoots and the slip grows until Rapier clamps
 /// the velocity.
-fn tank_servo_gain(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn tank_servo_gain(quick: bool) -> Result<StudyResult, ScenarioError> {
     let scenario = resolved("tank", "impulse", 1.0 / 60.0, quick)?;
     let dt = scenario.engine.dt;
     let mut rows = Vec::new();
@@ -598,7 +352,7 @@ fn errors_at(rows: &[Vec<Cell>], gain_dt: f64) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-const MOTOR_TITLE: &str =
+pub(crate) const MOTOR_TITLE: &str =
     "Sailboat sail and rudder on velocity motors: error against the motor damping (rail keel)";
 
 /// Damping of the sailboat's velocity motors, N·m·s/rad.
@@ -607,7 +361,7 @@ const MOTOR_DAMPINGS: [f64; 7] = [1e4, 3e4, 1e5, 3e5, 1e6, 1e7, 1e8];
 /// The sail's velocity motor holds the wind's moment about the mast, `ℓ·f_v` (up to ~2 kN·m at
 /// the author's parameters), and lags by `ℓ·f_v/D`: the sail angle `δv` drifts off `∫u1`. The
 /// error falls as `1/D` until the step's own first-order error takes over.
-fn sailboat_motor_gain(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn sailboat_motor_gain(quick: bool) -> Result<StudyResult, ScenarioError> {
     let scenario = resolved("sailboat", "rail", 1.0 / 60.0, quick)?;
     let mut rows = Vec::new();
     let (mut dampings, mut sail_errors) = (Vec::new(), Vec::new());
@@ -684,13 +438,13 @@ fn sailboat_motor_gain(quick: bool) -> Result<StudyResult, ScenarioError> {
     })
 }
 
-const LOOP_TITLE: &str =
+pub(crate) const LOOP_TITLE: &str =
     "Omni robot scene under the loop with 1/r and under the book's printed loop, vs the tank model";
 
 /// Both sides of the loop check: the omni robot's scene driven by `ω = (1/r)·A(θ)·(…)` follows
 /// the tank model; driven by the book's printed `ω = A(θ)·(…)` it moves `r` times too slowly
 /// (the derivation check reports the same of the analytic variants).
-fn omni_tank_printed_loop(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn omni_tank_printed_loop(quick: bool) -> Result<StudyResult, ScenarioError> {
     let scenario = resolved("omni-tank", "impulse", 1.0 / 60.0, quick)?;
     let derived = run(&scenario, RunOptions::default())?;
     let printed_engine = rapier_scenes::scenes::omni_robot::under_printed_controller(

@@ -3,97 +3,12 @@
 use analytic::Signal;
 use rapier_scenes::EngineSettings;
 
-use super::scenario;
-use super::toolkit::{Outcome, Side, fit, overrides, resolve, slope_finding, stepper, track};
 use crate::error::ScenarioError;
-use crate::scenario::{Scenario, Tolerances};
-use crate::study::{Cell, Study, StudyResult};
-
-/// A step of 1/240 s in one substep: Rapier's default substep, with the controller at every
-/// substep. A motor closing `u = k(w − ẍ)` once per step realises the law exactly only then:
-/// with `N` substeps it re-closes the loop at every substep against the speed at the step's
-/// start, which raises the effective gain (at the default `k = 10·J` and 4 substeps, `ẍ`
-/// reaches 99.3 % of `w` within a step instead of the model's `k/(J + k)` = 90.9 %; the gain
-/// sweep shows both).
-pub fn one_substep() -> EngineSettings {
-    EngineSettings {
-        substeps: 1,
-        ..EngineSettings::with_dt(1.0 / 240.0)
-    }
-}
-
-/// Tracking a 1 rad, 0.5 Hz sine from on its path (x = 0, ẋ = π rad/s), 10 s.
-///
-/// Tolerance ≥ 3× the error measured (`xval run servo-position`): 5.94e-2 rad/s (in ẋ);
-/// semi-implicit Euler at the substep: 3.92e-2.
-pub fn position() -> Scenario {
-    scenario(
-        "servo-position",
-        &[0.0, std::f64::consts::PI],
-        vec![Signal::Sine {
-            amplitude: 1.0,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 0.0,
-        }],
-        10.0,
-        EngineSettings::default(),
-        Tolerances {
-            state: 0.18,
-            energy: None,
-            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-        },
-    )
-}
-
-/// Holding 5 rad/s from 5 rad/s, with a 2 rad/s, 0.5 Hz ripple on the setpoint, 10 s.
-///
-/// Tolerance ≥ 3× the error measured (`xval run servo-velocity`): 2.78e-2 rad/s; semi-implicit
-/// Euler at the substep: 3.35e-2.
-pub fn velocity() -> Scenario {
-    scenario(
-        "servo-velocity",
-        &[0.0, 5.0],
-        vec![Signal::Sine {
-            amplitude: 2.0,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 5.0,
-        }],
-        10.0,
-        EngineSettings::default(),
-        Tolerances {
-            state: 0.09,
-            energy: None,
-            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-        },
-    )
-}
-
-/// From rest, a 10 rad/s², 0.5 Hz sine acceleration setpoint, 10 s, at one substep per step
-/// of 1/240 s (Rapier's default substep): see [`one_substep`].
-///
-/// Tolerance 3× the motor's error measured (`xval run servo-acceleration --flavour motor`):
-/// 6.59e-3 rad/s; semi-implicit Euler: 1.11e-2. The `sampled` flavour diverges (k = 10·J > J).
-pub fn acceleration() -> Scenario {
-    scenario(
-        "servo-acceleration",
-        &[0.0, 0.0],
-        vec![Signal::Sine {
-            amplitude: 10.0,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 0.0,
-        }],
-        10.0,
-        one_substep(),
-        Tolerances {
-            state: 0.02,
-            energy: None,
-            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-        },
-    )
-}
+use crate::scenario::Scenario;
+use crate::study::{Cell, StudyResult};
+use crate::systems::toolkit::{
+    Outcome, Side, fit, overrides, resolve, slope_finding, stepper, track,
+};
 
 /// Two decades of gains from a sweep's base gain, in half-decade steps (three in a quick
 /// report).
@@ -118,7 +33,7 @@ struct Column {
 }
 
 /// A servo's error against its kinematic ideal, swept over the gain `k`.
-struct ServoSweep {
+pub(crate) struct ServoSweep {
     system: &'static str,
     name: &'static str,
     title: &'static str,
@@ -139,7 +54,7 @@ struct ServoSweep {
 }
 
 impl ServoSweep {
-    fn run(&self, quick: bool) -> Result<StudyResult, ScenarioError> {
+    pub(crate) fn run(&self, quick: bool) -> Result<StudyResult, ScenarioError> {
         let gains: Vec<f64> = multiples(quick)
             .iter()
             .map(|m| m * self.base_gain)
@@ -224,7 +139,7 @@ const MOTOR: Column = Column {
 /// 1 s on: the start-up transient (the path's start is not the loop's steady state) rings at
 /// `√(k/J)` and decays as `e^(−αt/(2J))`, to 0.7 % by then, so what remains is the tracking
 /// error proper, `|Jẅ + αẇ|/k`.
-static POSITION_SWEEP: ServoSweep = ServoSweep {
+pub(crate) static POSITION_SWEEP: ServoSweep = ServoSweep {
     system: "servo-position",
     name: "gain-sweep",
     title: "position servo: |x − w| against the gain k (1 rad, 0.5 Hz sine, dt = 1e-4 s, 1 s to 3 s)",
@@ -242,7 +157,7 @@ static POSITION_SWEEP: ServoSweep = ServoSweep {
 
 /// The velocity servo holding a constant 5 rad/s from 5 rad/s: the error is the static
 /// `αw/(k + α)`, exact under the hold at any dt. Gains from 1 N·m·s/rad = 10·α.
-static VELOCITY_SWEEP: ServoSweep = ServoSweep {
+pub(crate) static VELOCITY_SWEEP: ServoSweep = ServoSweep {
     system: "servo-velocity",
     name: "gain-sweep",
     title: "velocity servo: |ẋ − w| against the gain k (w = 5 rad/s from 5 rad/s, 2 s)",
@@ -261,7 +176,7 @@ static VELOCITY_SWEEP: ServoSweep = ServoSweep {
 
 /// The acceleration servo from rest under a constant 10 rad/s²: the ideal speed is `w·t`.
 /// Gains from 1 N·m·s²/rad = 100·J.
-static ACCELERATION_SWEEP: ServoSweep = ServoSweep {
+pub(crate) static ACCELERATION_SWEEP: ServoSweep = ServoSweep {
     system: "servo-acceleration",
     name: "gain-sweep",
     title: "acceleration servo: |ẋ − w·t| against the gain k (w = 10 rad/s² from rest, 2 s)",
@@ -325,24 +240,3 @@ fn sampled_limit(quick: bool) -> Result<String, ScenarioError> {
         words[0], words[1]
     ))
 }
-
-/// The position servo's gain sweep.
-pub static POSITION_STUDIES: &[Study] = &[Study {
-    name: "gain-sweep",
-    title: "position servo: error against the gain",
-    run: |quick| POSITION_SWEEP.run(quick),
-}];
-
-/// The velocity servo's gain sweep.
-pub static VELOCITY_STUDIES: &[Study] = &[Study {
-    name: "gain-sweep",
-    title: "velocity servo: error against the gain",
-    run: |quick| VELOCITY_SWEEP.run(quick),
-}];
-
-/// The acceleration servo's gain sweep.
-pub static ACCELERATION_STUDIES: &[Study] = &[Study {
-    name: "gain-sweep",
-    title: "acceleration servo: error against the gain",
-    run: |quick| ACCELERATION_SWEEP.run(quick),
-}];

@@ -4,88 +4,12 @@
 use analytic::Signal;
 use rapier_scenes::EngineSettings;
 
-use super::scenario;
-use super::toolkit::{Side, overrides, resolve, stepper, track};
 use crate::error::ScenarioError;
 use crate::run::{RunOptions, run};
-use crate::scenario::{Scenario, Tolerances};
+use crate::scenario::Scenario;
 use crate::stats::max_abs_diff;
-use crate::study::{Cell, Study, StudyResult};
-
-/// A 1 m/s, 0.5 Hz sine velocity for 10 s at Rapier's default settings.
-///
-/// Tolerance 3× the largest error measured (`xval run integrator --flavour kinematic|velocity-motor`):
-/// 2.7e-15 m (kinematic: exact) and 1.0e-3 m (the velocity motor's 1 ms lag behind u).
-pub fn integrator() -> Scenario {
-    scenario(
-        "integrator",
-        &[0.0],
-        vec![Signal::Sine {
-            amplitude: 1.0,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 0.0,
-        }],
-        10.0,
-        EngineSettings::default(),
-        Tolerances {
-            state: 3e-3,
-            energy: None,
-            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-        },
-    )
-}
-
-/// From 1 m at rest, driven by a unit sine at 0.25 Hz (below the 0.32 Hz resonance), 20 s.
-///
-/// Tolerance ≥ 3× the largest error measured (`xval run second-order --flavour F`): 1.86e-1
-/// (explicit-forces, in ẏ), 1.15e-1 (motor-spring and multibody-spring, identical); semi-implicit
-/// Euler at the substep: 1.48e-2.
-pub fn second_order() -> Scenario {
-    scenario(
-        "second-order",
-        &[1.0, 0.0],
-        vec![Signal::Sine {
-            amplitude: 1.0,
-            frequency: 0.25,
-            phase: 0.0,
-            offset: 0.0,
-        }],
-        20.0,
-        EngineSettings::default(),
-        Tolerances {
-            state: 0.6,
-            energy: None,
-            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-        },
-    )
-}
-
-/// Carriage 1 released from 0.5 m, carriage 2 from −0.5 m, a 1 N sine force at 0.5 Hz on
-/// carriage 2, 20 s.
-///
-/// Tolerance ≥ 3× the largest error measured (`xval run mass-spring --flavour F`): 5.47e-1
-/// (explicit-forces, in q̇₂), 2.51e-1 (motor-spring), 5.44e-1 (linear-damping); semi-implicit
-/// Euler at the substep: 9.7e-3.
-pub fn mass_spring() -> Scenario {
-    scenario(
-        "mass-spring",
-        &[0.5, -0.5, 0.0, 0.0],
-        vec![Signal::Sine {
-            amplitude: 1.0,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 0.0,
-        }],
-        20.0,
-        EngineSettings::default(),
-        Tolerances {
-            state: 1.7,
-            energy: None,
-            accuracy: crate::accuracy::DEFAULT_TOLERANCE,
-        },
-    )
-}
+use crate::study::{Cell, StudyResult};
+use crate::systems::toolkit::{Side, overrides, resolve, stepper, track};
 
 /// The two engine settings with Rapier's default substep h = 1/240 s: the force held over four
 /// substeps, and recomputed at every one.
@@ -105,7 +29,7 @@ fn same_substep() -> [(&'static str, EngineSettings); 2] {
 /// The undamped, free system from its default state in each of `flavours` (the first explicit,
 /// the others implicit), at the same substep with the step split into 4 substeps or not: which
 /// realisation of the spring gains energy, which loses it.
-fn energy_by_realisation(
+pub(crate) fn energy_by_realisation(
     system: &'static str,
     damping: &'static str,
     flavours: &[&'static str],
@@ -180,23 +104,9 @@ fn energy_by_realisation(
     })
 }
 
-/// The second-order system's studies.
-pub static SECOND_ORDER_STUDIES: &[Study] = &[Study {
-    name: "energy-by-realisation",
-    title: "energy of the spring by realisation",
-    run: |quick| {
-        energy_by_realisation(
-            "second-order",
-            "a1",
-            &["explicit-forces", "motor-spring", "multibody-spring"],
-            quick,
-        )
-    },
-}];
-
 /// Rapier's `linear_damping` (`v ← v/(1 + dt·α/m)` once per step) against the book's friction
 /// force `−α·v` (held over the step like the springs), at the default α and at ten times it.
-fn linear_damping(quick: bool) -> Result<StudyResult, ScenarioError> {
+pub(crate) fn linear_damping(quick: bool) -> Result<StudyResult, ScenarioError> {
     let mut rows = Vec::new();
     let mut findings = Vec::new();
     for factor in [1.0, 10.0] {
@@ -253,24 +163,3 @@ fn linear_damping(quick: bool) -> Result<StudyResult, ScenarioError> {
         pass: None,
     })
 }
-
-/// The mass-spring system's studies.
-pub static MASS_SPRING_STUDIES: &[Study] = &[
-    Study {
-        name: "energy-by-realisation",
-        title: "energy of the springs by realisation",
-        run: |quick| {
-            energy_by_realisation(
-                "mass-spring",
-                "alpha",
-                &["explicit-forces", "motor-spring"],
-                quick,
-            )
-        },
-    },
-    Study {
-        name: "linear-damping",
-        title: "linear_damping against −α·v",
-        run: linear_damping,
-    },
-];
