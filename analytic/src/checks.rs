@@ -4,7 +4,8 @@
 
 use serde::Serialize;
 
-use crate::model::{DynModel, ModelSpec, SamplingBox};
+use crate::erased::{DynModel, ModelSpec};
+use crate::info::SamplingBox;
 use crate::params::Params;
 use crate::sample::SplitMix64;
 
@@ -201,7 +202,8 @@ mod tests {
 
     use super::*;
     use crate::error::ModelError;
-    use crate::model::{Kind, Model, ModelInfo, Var, VariantSpec};
+    use crate::info::{Kind, ModelInfo, Var, VariantSpec};
+    use crate::model::Model;
 
     /// `ẋ = (x₂, −x₁ + c + u)`, with a variant whose second component has a typo (`−2x₁`).
     #[derive(Clone)]
@@ -255,14 +257,14 @@ mod tests {
 
     #[test]
     fn superposition_tells_linear_from_affine() {
-        let linear = crate::model::Erased(Oscillator {
+        let linear = crate::erased::Erased(Oscillator {
             drift: 0.0,
             typo: false,
         });
         let l = superposition(&linear, 200, 1);
         assert!(l.linear, "residual {}", l.worst_residual);
         assert!(l.worst_residual < 1e-14);
-        let affine = crate::model::Erased(Oscillator {
+        let affine = crate::erased::Erased(Oscillator {
             drift: 0.3,
             typo: false,
         });

@@ -33,6 +33,7 @@
 //! * `every substep − reference` is the time-discretisation error of the split at the
 //!   substep.
 
+use crate::stepper::Clock;
 use nalgebra::SVector;
 
 use crate::error::StepError;
@@ -107,8 +108,7 @@ pub struct Lockstep<T, const N: usize, const M: usize> {
     exchanges: usize,
     /// Semi-implicit Euler substeps per exchange.
     substeps: usize,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     x: SVector<f64, N>,
 }
 
@@ -121,8 +121,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Lockstep<T, N, M> {
             dt,
             exchanges: 1,
             substeps: substeps.max(1),
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, dt),
             x: SVector::zeros(),
         }
     }
@@ -141,8 +140,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Lockstep<T, N, M> {
 
 impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for Lockstep<T, N, M> {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.dt);
         self.x = SVector::from_column_slice(x);
         Ok(())
     }
@@ -164,7 +162,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for Lockstep<
                 (q, v)
             });
         }
-        self.ticks += 1;
+        self.clock.tick();
         check_reached(&self.model, self.time(), &self.x)
     }
 
@@ -173,7 +171,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for Lockstep<
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

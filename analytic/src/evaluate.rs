@@ -1,8 +1,8 @@
 //! One evaluation of a model at a state and input — `f`, the output, the energy — with every
 //! argument checked and every result finite, or a [`ModelError`] saying which is not.
 
+use crate::erased::DynModel;
 use crate::error::ModelError;
-use crate::model::DynModel;
 
 /// `f(t, x, u)`, `y = g(x, u)` and the energy, all finite.
 #[derive(Debug, Clone, PartialEq)]

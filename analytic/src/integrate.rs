@@ -2,10 +2,12 @@
 //! Störmer–Verlet and classic RK4, over the typed [`Model`]. Allocation-free and bit-stable:
 //! the same inputs give the same bits.
 
+use crate::stepper::Clock;
 use nalgebra::SVector;
 
 use crate::error::StepError;
-use crate::model::{Kind, Model};
+use crate::info::Kind;
+use crate::model::Model;
 use crate::stepper::{Stepper, check_reached};
 
 /// A fixed-step method.
@@ -141,8 +143,7 @@ pub struct FixedStep<T, const N: usize, const M: usize> {
     substeps: usize,
     /// `dt / substeps`, divided once.
     h: f64,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     x: SVector<f64, N>,
 }
 
@@ -156,8 +157,7 @@ impl<T: Model<N, M>, const N: usize, const M: usize> FixedStep<T, N, M> {
             dt,
             substeps,
             h: dt / substeps as f64,
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, dt),
             x: SVector::zeros(),
         }
     }
@@ -189,7 +189,7 @@ impl<T: Model<N, M>, const N: usize, const M: usize> FixedStep<T, N, M> {
                 Method::Rk4 => self.substeps(u, rk4),
             }
         }
-        self.ticks += 1;
+        self.clock.tick();
     }
 
     /// `substeps` steps of `one` over the tick.
@@ -215,8 +215,7 @@ impl<T: Model<N, M>, const N: usize, const M: usize> FixedStep<T, N, M> {
 
 impl<T: Model<N, M>, const N: usize, const M: usize> Stepper for FixedStep<T, N, M> {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.dt);
         self.x = SVector::from_column_slice(x);
         Ok(())
     }
@@ -231,7 +230,7 @@ impl<T: Model<N, M>, const N: usize, const M: usize> Stepper for FixedStep<T, N,
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

@@ -22,9 +22,11 @@
 
 pub mod checks;
 pub mod cosim;
+pub mod erased;
 pub mod error;
 pub mod evaluate;
 pub mod formulations;
+pub mod info;
 pub mod integrate;
 pub mod maxplus;
 pub mod model;
@@ -36,15 +38,17 @@ pub mod signal;
 pub mod stepper;
 pub mod systems;
 
+pub use erased::{DynModel, Erased, ModelSpec};
 pub use error::{ModelError, StepError};
 pub use evaluate::{Evaluation, evaluate};
-pub use integrate::{FixedStep, Method};
-pub use model::{
-    Domain, DynModel, Erased, Kind, Model, ModelInfo, ModelSpec, PARAM_SPAN, ParamSpec, PlanarPath,
-    SamplingBox, StateDomain, Var, VariantSpec,
+pub use info::{
+    Domain, Kind, ModelInfo, PARAM_SPAN, ParamSpec, PlanarPath, SamplingBox, StateDomain, Var,
+    VariantSpec,
 };
+pub use integrate::{FixedStep, Method};
+pub use model::Model;
 pub use num::Num;
 pub use params::Params;
 pub use reference::{Reference, Tolerance};
 pub use signal::{Signal, SignalError};
-pub use stepper::{AuditFlag, Stepper};
+pub use stepper::{AuditFlag, Clock, Stepper};

@@ -1,7 +1,7 @@
 //! Validated parameter values of a model, in the order of [`ModelInfo::params`].
 
 use crate::error::ModelError;
-use crate::model::{Domain, ModelInfo, names};
+use crate::info::{Domain, ModelInfo, names};
 
 /// Parameter values of one model, in the order of its [`ModelInfo::params`], each finite (or
 /// −∞ where the domain admits it) and inside its [`Domain`].

@@ -8,12 +8,14 @@
 //! error 9.6e-9·mgℓ at s = 0.3 of a step, 2.7e-13 at the nodes, 1.0e-12 at s = 0.5, where the
 //! two orders agree). Landing on the ticks costs a few more steps and is exact to tolerance.
 
+use crate::stepper::Clock;
 use differential_equations::methods::{DormandPrince, ExplicitRungeKutta, Ordinary};
 use differential_equations::ode::{ODE, OrdinaryNumericalMethod};
 use nalgebra::SVector;
 
 use crate::error::StepError;
-use crate::model::{Kind, Model};
+use crate::info::Kind;
+use crate::model::Model;
 use crate::num::Num;
 use crate::stepper::{Stepper, check_finite, check_reached};
 
@@ -71,8 +73,7 @@ pub struct Reference<T, const N: usize, const M: usize> {
     /// Input of the current integration segment; `None` before the first tick after a reset.
     segment_input: Option<SVector<f64, M>>,
     dt: f64,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     x: SVector<f64, N>,
 }
 
@@ -85,8 +86,7 @@ impl<T: Model<N, M>, const N: usize, const M: usize> Reference<T, N, M> {
             solver: Self::solver(tol, 0.0),
             segment_input: None,
             dt,
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, dt),
             x: SVector::zeros(),
         }
     }
@@ -142,13 +142,13 @@ impl<T: Model<N, M>, const N: usize, const M: usize> Reference<T, N, M> {
     pub fn advance(&mut self, u: &SVector<f64, M>) -> Result<(), StepError> {
         if T::INFO.kind == Kind::Discrete {
             self.x = self.model.f(self.time(), &self.x, u);
-            self.ticks += 1;
+            self.clock.tick();
             return Ok(());
         }
         if self.segment_input.as_ref() != Some(u) {
             self.restart(*u)?;
         }
-        let target = self.t0 + (self.ticks + 1) as f64 * self.dt;
+        let target = self.clock.next();
         let held = Held {
             model: &self.model,
             u: *u,
@@ -183,15 +183,14 @@ impl<T: Model<N, M>, const N: usize, const M: usize> Reference<T, N, M> {
             check_finite(self.solver.t(), self.solver.y().as_slice(), T::INFO.states)?;
         }
         self.x = *self.solver.y();
-        self.ticks += 1;
+        self.clock.tick();
         Ok(())
     }
 }
 
 impl<T: Model<N, M>, const N: usize, const M: usize> Stepper for Reference<T, N, M> {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.dt);
         self.x = SVector::from_column_slice(x);
         self.segment_input = None;
         Ok(())
@@ -207,7 +206,7 @@ impl<T: Model<N, M>, const N: usize, const M: usize> Stepper for Reference<T, N,
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

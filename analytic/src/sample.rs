@@ -40,8 +40,8 @@ impl SplitMix64 {
 /// A state and an input for `model` drawn from its sampling box (whole numbers for models of
 /// counts), inside the model's domain; `None` after 20 draws outside it.
 pub fn draw(
-    model: &dyn crate::model::DynModel,
-    bounds: &crate::model::SamplingBox,
+    model: &dyn crate::erased::DynModel,
+    bounds: &crate::info::SamplingBox,
     rng: &mut SplitMix64,
 ) -> Option<(Vec<f64>, Vec<f64>)> {
     for _ in 0..20 {

@@ -51,6 +51,59 @@ pub trait Stepper: Send {
     }
 }
 
+/// Simulated time of a stepper: the reset time plus whole ticks, `t0 + ticks·dt`, with no
+/// round-off accumulated over the ticks. Every stepper of the workspace keeps its time in one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    t0: f64,
+    ticks: u64,
+    dt: f64,
+}
+
+impl Clock {
+    /// At `t0`, ticking every `dt`.
+    pub const fn new(t0: f64, dt: f64) -> Self {
+        Clock { t0, ticks: 0, dt }
+    }
+
+    /// One tick more.
+    pub fn tick(&mut self) {
+        self.ticks += 1;
+    }
+
+    /// The current time, `t0 + ticks·dt`.
+    pub fn time(&self) -> f64 {
+        self.t0 + self.ticks as f64 * self.dt
+    }
+
+    /// The time one tick later, `t0 + (ticks + 1)·dt`.
+    pub fn next(&self) -> f64 {
+        self.t0 + (self.ticks + 1) as f64 * self.dt
+    }
+
+    /// The time of the last reset.
+    pub fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    /// Ticks since the last reset.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The tick length.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+}
+
+impl Default for Clock {
+    /// A discrete-time system's clock: one event per tick, from 0.
+    fn default() -> Self {
+        Clock::new(0.0, 1.0)
+    }
+}
+
 /// A known engine trap the audit recognised, with the fix.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
 pub struct AuditFlag {
@@ -63,7 +116,7 @@ pub struct AuditFlag {
 }
 
 /// Checks that every component of `x` is finite; the error names the first one that is not.
-pub fn check_finite(t: f64, x: &[f64], names: &[crate::model::Var]) -> Result<(), StepError> {
+pub fn check_finite(t: f64, x: &[f64], names: &[crate::info::Var]) -> Result<(), StepError> {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
         Some(i) => Err(StepError::NonFinite {

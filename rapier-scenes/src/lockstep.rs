@@ -20,6 +20,7 @@
 //! the piston's distance from its line.
 
 use analytic::cosim::{CoSimulated, Dof, exchange};
+use analytic::stepper::Clock;
 use analytic::stepper::check_reached;
 use analytic::{AuditFlag, Params, StepError, Stepper};
 use nalgebra::SVector;
@@ -90,8 +91,7 @@ pub struct LockstepScene<T, const N: usize, const M: usize> {
     link: Option<MultibodyJointHandle>,
     /// The book state at the current tick (its mechanical part as last read from the engine).
     x: SVector<f64, N>,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     audit: Audit,
 }
 
@@ -107,8 +107,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> LockstepScene<T, N, M
             body: RigidBodyHandle::invalid(),
             link: None,
             x: SVector::zeros(),
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, settings.dt),
             audit: Audit::new(settings),
         };
         let mut x = SVector::zeros();
@@ -190,8 +189,7 @@ fn read(
 
 impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for LockstepScene<T, N, M> {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.settings.dt);
         self.build(SVector::from_column_slice(x));
         Ok(())
     }
@@ -214,7 +212,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for LockstepS
             world.step();
             read(world, body, link, T::DOF)
         });
-        self.ticks += 1;
+        self.clock.tick();
         self.audit.observe(&self.world);
         check_reached(&self.model, self.time(), &self.x)
     }
@@ -229,7 +227,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for LockstepS
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.settings.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

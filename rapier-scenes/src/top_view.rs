@@ -6,6 +6,7 @@
 //! drives them, where its wheels touch the ground, how to read the book state back — and gets a
 //! scene per [`GripMode`] with [`scene`].
 
+use analytic::stepper::Clock;
 use analytic::{AuditFlag, Params, StepError, Stepper, Var};
 use rapier2d_f64::prelude::*;
 
@@ -73,8 +74,7 @@ pub struct TopView<V: Vehicle> {
     settings: EngineSettings,
     world: PhysicsWorld,
     grip: Grip,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     residual: Option<f64>,
     audit: Audit,
 }
@@ -122,8 +122,7 @@ impl<V: Vehicle> TopView<V> {
             settings: *settings,
             world,
             grip,
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, settings.dt),
             residual: None,
         })
     }
@@ -162,8 +161,7 @@ fn audit_for<V: Vehicle>(vehicle: &V, settings: &EngineSettings) -> Audit {
 
 impl<V: Vehicle> Stepper for TopView<V> {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.settings.dt);
         (self.world, self.grip) = assemble(&mut self.vehicle, &self.settings, self.mode, x);
         self.residual = None;
         self.audit = audit_for(&self.vehicle, &self.settings);
@@ -184,7 +182,7 @@ impl<V: Vehicle> Stepper for TopView<V> {
         set_rates(&mut self.world, &links);
         self.grip.before_step(&mut self.world, &contacts, &links);
         self.world.step();
-        self.ticks += 1;
+        self.clock.tick();
         self.vehicle.follow(&self.world);
         self.audit.observe(&self.world);
         let contacts = self.vehicle.contacts(&self.world);
@@ -201,7 +199,7 @@ impl<V: Vehicle> Stepper for TopView<V> {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.settings.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

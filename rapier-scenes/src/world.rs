@@ -117,35 +117,7 @@ pub fn rail() -> PrismaticJointBuilder {
         .local_anchor2(Vector::ZERO)
 }
 
-/// Simulated time of a scene: the reset time plus whole ticks (no accumulated round-off).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Clock {
-    t0: f64,
-    ticks: u64,
-    dt: f64,
-}
-
-impl Clock {
-    /// At `t0`, ticking every `dt`.
-    pub fn new(t0: f64, dt: f64) -> Self {
-        Clock { t0, ticks: 0, dt }
-    }
-
-    /// One tick more.
-    pub fn tick(&mut self) {
-        self.ticks += 1;
-    }
-
-    /// The current time.
-    pub fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
-    }
-
-    /// The tick length.
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-}
+pub use analytic::stepper::Clock;
 
 /// Sets the damping of the 1-DoF multibody joint `h` (a viscous generalised force `−d·q̇`,
 /// integrated by backward Euler).

@@ -19,6 +19,7 @@
 //! constraint residual.
 
 use crate::error::StepError;
+use crate::stepper::Clock;
 use crate::stepper::Stepper;
 use crate::systems::three_tanks::EMPTY;
 
@@ -183,8 +184,7 @@ pub struct NetworkStepper {
     dt: f64,
     substeps: usize,
     h: Vec<f64>,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     /// `V(0) + ∫(in − out) dt` so far, m³.
     balance: f64,
     /// Scratch: the outflow of each container over a substep, then its limiting factor.
@@ -200,8 +200,7 @@ impl NetworkStepper {
             dt,
             substeps: substeps.max(1),
             h: vec![0.0; n],
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, dt),
             balance: 0.0,
             factor: vec![0.0; n],
         }
@@ -266,8 +265,7 @@ impl Stepper for NetworkStepper {
                 ),
             });
         }
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.dt);
         // Down to −EMPTY is the round-off of an empty container: it holds nothing.
         for (h, &x) in self.h.iter_mut().zip(x) {
             *h = x.max(0.0);
@@ -281,7 +279,7 @@ impl Stepper for NetworkStepper {
         for _ in 0..self.substeps {
             self.substep(u, hs);
         }
-        self.ticks += 1;
+        self.clock.tick();
         match self.h.iter().position(|h| !h.is_finite()) {
             Some(i) => Err(StepError::NonFinite {
                 t: self.time(),
@@ -297,7 +295,7 @@ impl Stepper for NetworkStepper {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

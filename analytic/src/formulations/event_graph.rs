@@ -19,6 +19,7 @@
 //! conflicts), so the order in which independent crossings are simulated does not change any
 //! crossing time.
 
+use crate::stepper::Clock;
 use std::collections::VecDeque;
 
 use crate::error::StepError;
@@ -107,8 +108,7 @@ pub struct TokenSimulator {
     last: Vec<f64>,
     /// Crossings of each transition since the reset.
     crossings: Vec<u64>,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
 }
 
 impl TokenSimulator {
@@ -120,8 +120,7 @@ impl TokenSimulator {
             tokens: vec![VecDeque::new(); p],
             last: vec![0.0; t],
             crossings: vec![0; t],
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, 1.0),
         }
     }
 
@@ -150,14 +149,13 @@ impl Stepper for TokenSimulator {
         }
         self.last.copy_from_slice(x);
         self.crossings.fill(0);
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, 1.0);
         Ok(())
     }
 
     /// One event: every transition crosses once more, earliest first.
     fn step(&mut self, _u: &[f64]) -> Result<(), StepError> {
-        let round = self.ticks + 1;
+        let round = self.clock.ticks() + 1;
         loop {
             let next = (0..self.net.transitions)
                 .filter(|&t| self.crossings[t] < round)
@@ -175,7 +173,7 @@ impl Stepper for TokenSimulator {
             self.last[t] = at;
             self.crossings[t] += 1;
         }
-        self.ticks = round;
+        self.clock.tick();
         match self.crossings.iter().position(|&c| c < round) {
             // Only a net with an empty upstream place can get here: the token game is dead.
             Some(t) => Err(StepError::LeftDomain {
@@ -191,7 +189,7 @@ impl Stepper for TokenSimulator {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

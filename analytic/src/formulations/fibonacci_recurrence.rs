@@ -12,6 +12,7 @@
 //! wrapped.
 
 use crate::error::StepError;
+use crate::stepper::Clock;
 use crate::stepper::Stepper;
 use crate::systems::fibonacci::counts;
 
@@ -22,8 +23,7 @@ pub struct Recurrence {
     y: u64,
     /// `y(k+1)`.
     y_next: u64,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
 }
 
 impl Recurrence {
@@ -39,7 +39,7 @@ impl Recurrence {
 
     /// The event number `k`.
     fn k(&self) -> u64 {
-        self.t0.round().max(0.0) as u64 + self.ticks
+        self.clock.t0().round().max(0.0) as u64 + self.clock.ticks()
     }
 }
 
@@ -49,8 +49,7 @@ impl Stepper for Recurrence {
         // x ≤ 2^53, so x₁ + 2x₂ < 2^55: no overflow.
         self.y = x1 + x2;
         self.y_next = x1 + 2 * x2;
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, 1.0);
         Ok(())
     }
 
@@ -71,7 +70,7 @@ impl Stepper for Recurrence {
                 ),
             })?;
         (self.y, self.y_next) = (self.y_next, y2);
-        self.ticks += 1;
+        self.clock.tick();
         Ok(())
     }
 
@@ -83,7 +82,7 @@ impl Stepper for Recurrence {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

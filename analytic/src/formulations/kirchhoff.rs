@@ -17,7 +17,8 @@
 use nalgebra::{Matrix3, Vector1, Vector2, Vector3};
 
 use crate::error::ModelError;
-use crate::model::{Model, ModelInfo, SamplingBox};
+use crate::info::{ModelInfo, SamplingBox};
+use crate::model::Model;
 use crate::params::Params;
 use crate::systems::rlc::Rlc;
 

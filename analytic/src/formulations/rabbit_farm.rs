@@ -12,6 +12,7 @@
 //! truncated.
 
 use crate::error::StepError;
+use crate::stepper::Clock;
 use crate::stepper::Stepper;
 use crate::systems::fibonacci::counts;
 
@@ -59,8 +60,7 @@ pub struct RabbitFarm {
     couples: Vec<Couple>,
     /// The current year: the event number `k` of the run.
     year: i64,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
 }
 
 impl Default for RabbitFarm {
@@ -79,8 +79,7 @@ impl RabbitFarm {
         RabbitFarm {
             couples: Vec::new(),
             year: 0,
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, 1.0),
         }
     }
 
@@ -135,8 +134,7 @@ impl Stepper for RabbitFarm {
                 ),
             });
         }
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, 1.0);
         self.year = year;
         self.couples.clear();
         let adults = std::iter::repeat_n(
@@ -173,7 +171,7 @@ impl Stepper for RabbitFarm {
         self.couples
             .extend(std::iter::repeat_n(Couple { born }, births));
         self.year = born;
-        self.ticks += 1;
+        self.clock.tick();
         Ok(())
     }
 
@@ -185,7 +183,7 @@ impl Stepper for RabbitFarm {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

@@ -33,11 +33,11 @@
 
 use nalgebra::{SVector, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, SamplingBox, Var, VariantSpec};
 use crate::maxplus::{EPSILON, Matrix};
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, SamplingBox, Var, VariantSpec,
-};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

@@ -14,10 +14,10 @@
 
 use nalgebra::{SVector, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, PlanarPath, SamplingBox, Var, VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, PlanarPath, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 use crate::systems::car::{Car, WHEELBASE, car_box};
 

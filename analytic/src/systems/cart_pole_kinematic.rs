@@ -14,8 +14,10 @@
 
 use nalgebra::{Vector1, Vector4};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Kind, Model, ModelInfo, ModelSpec, SamplingBox, Var, VariantSpec};
+use crate::info::{Kind, ModelInfo, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 use crate::systems::cart_pole::{self, CartPoleParams};
 

@@ -39,10 +39,10 @@
 use nalgebra::{Vector1, Vector2};
 
 use crate::cosim::{CoSimulated, Dof};
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, SamplingBox, Var, VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered motor of part 1.

@@ -24,8 +24,10 @@
 
 use nalgebra::{SVector, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::{ModelError, StepError};
-use crate::model::{Kind, Model, ModelInfo, ModelSpec, SamplingBox, StateDomain, Var, VariantSpec};
+use crate::info::{Kind, ModelInfo, SamplingBox, StateDomain, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

@@ -16,8 +16,10 @@ use nalgebra::{SVector, Vector2};
 /// The empty input vector of a system without inputs.
 type Vector0 = SVector<f64, 0>;
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Kind, Model, ModelInfo, ModelSpec, Var, VariantSpec};
+use crate::info::{Kind, ModelInfo, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 use crate::systems::pendulum::{PENDULUM_PARAMS, Pendulum};
 

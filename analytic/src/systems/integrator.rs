@@ -11,8 +11,10 @@
 
 use nalgebra::Vector1;
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Kind, Model, ModelInfo, ModelSpec, Var, VariantSpec};
+use crate::info::{Kind, ModelInfo, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

@@ -26,8 +26,10 @@
 
 use nalgebra::{Matrix4, SVector, Vector1, Vector4};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, Var, VariantSpec};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

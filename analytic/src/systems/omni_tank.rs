@@ -27,8 +27,10 @@
 
 use nalgebra::{Vector2, Vector3, Vector4};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Kind, Model, ModelInfo, ModelSpec, PlanarPath, SamplingBox, Var, VariantSpec};
+use crate::info::{Kind, ModelInfo, PlanarPath, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 use crate::systems::omni_robot::{OMNI_PARAMS, OmniGeometry, a_matrix};
 

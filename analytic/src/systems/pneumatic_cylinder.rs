@@ -32,11 +32,10 @@
 use nalgebra::{SVector, Vector1, Vector3};
 
 use crate::cosim::{CoSimulated, Dof};
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, SamplingBox, StateDomain, Var,
-    VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, SamplingBox, StateDomain, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

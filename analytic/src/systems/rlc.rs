@@ -26,10 +26,10 @@
 
 use nalgebra::{Vector1, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, SamplingBox, Var, VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

@@ -40,10 +40,10 @@ use std::f64::consts::PI;
 
 use nalgebra::{SVector, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, PlanarPath, SamplingBox, Var, VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, PlanarPath, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 type Vector7 = SVector<f64, 7>;

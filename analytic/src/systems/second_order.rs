@@ -17,8 +17,10 @@
 
 use nalgebra::{Matrix2, SVector, Vector1, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, Var, VariantSpec};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

@@ -41,10 +41,10 @@
 
 use nalgebra::{Matrix5, SVector, Vector1, Vector4, Vector5};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, SamplingBox, Var, VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered model.

@@ -35,8 +35,10 @@
 
 use nalgebra::{Vector1, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, Var, VariantSpec};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 /// The registered models.

@@ -21,10 +21,10 @@
 
 use nalgebra::{SVector, Vector2};
 
+use crate::erased::ModelSpec;
 use crate::error::ModelError;
-use crate::model::{
-    Domain, Kind, Model, ModelInfo, ModelSpec, ParamSpec, PlanarPath, SamplingBox, Var, VariantSpec,
-};
+use crate::info::{Domain, Kind, ModelInfo, ParamSpec, PlanarPath, SamplingBox, Var, VariantSpec};
+use crate::model::Model;
 use crate::params::Params;
 
 type Vector5 = SVector<f64, 5>;

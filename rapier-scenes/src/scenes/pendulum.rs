@@ -24,6 +24,7 @@
 //! back it falls as dt² (5.8e-4, 3.4e-5, 2.0e-6). The constraint residual is
 //! `| |bob − pivot| − ℓ |`, the joint's drift.
 
+use analytic::stepper::Clock;
 use analytic::systems::{hamilton_pendulum::HamiltonPendulum, pendulum::Pendulum};
 use analytic::{AuditFlag, Params, StepError, Stepper};
 use rapier2d_f64::prelude::*;
@@ -87,8 +88,7 @@ pub struct PendulumScene {
     /// The multibody joint, in the multibody flavour.
     link: Option<MultibodyJointHandle>,
     angle: UnwrappedAngle,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     audit: Audit,
 }
 
@@ -109,8 +109,7 @@ impl PendulumScene {
             bob: RigidBodyHandle::invalid(),
             link: None,
             angle: UnwrappedAngle::new(0.0),
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, settings.dt),
             audit: Audit::new(settings),
         };
         scene.build(0.0, 0.0);
@@ -164,8 +163,7 @@ impl PendulumScene {
 
 impl Stepper for PendulumScene {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.settings.dt);
         self.build(x[0], x[1]);
         Ok(())
     }
@@ -175,7 +173,7 @@ impl Stepper for PendulumScene {
         bob.reset_torques(false);
         bob.add_torque(u[0], false);
         self.world.step();
-        self.ticks += 1;
+        self.clock.tick();
         if self.link.is_none() {
             let r = self.world.bodies[self.bob].translation();
             self.angle.follow(r.x.atan2(-r.y));
@@ -206,7 +204,7 @@ impl Stepper for PendulumScene {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.settings.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {
