@@ -1,26 +1,22 @@
 //! Raw flags → validated library values. Every error names the flag and the value.
 
-use analytic::{DynModel, Method, ModelInfo, Params, Signal, registry};
+use std::path::{Path, PathBuf};
+
+use analytic::{DynModel, Method, ModelInfo, Num, Params, Signal, registry};
+use compare::bench::BenchSpec;
 use compare::front::Grid;
 use compare::local::LocalSpec;
+use compare::report::ReportOptions;
 use compare::shard::Shard;
 use compare::sweep::{SweepSpec, applicable_methods};
 use compare::{Resolved, Scenario};
 use rapier_scenes::{Flavour, Joints};
 
+use crate::failure::Usage;
 use crate::flags::{
-    EvalArgs, GridArgs, LocalArgs, ModelArgs, RunArgs, ScenarioArgs, ShardArgs, SweepArgs,
+    BenchArgs, EvalArgs, GridArgs, LocalArgs, ModelArgs, ReportArgs, RunArgs, ScenarioArgs,
+    ShardArgs, SweepArgs,
 };
-
-/// A bad command line: printed as `error: …`, exit code 2.
-#[derive(Debug)]
-pub struct Usage(pub String);
-
-impl<E: std::error::Error> From<E> for Usage {
-    fn from(e: E) -> Self {
-        Usage(e.to_string())
-    }
-}
 
 /// Parses `1.0,0.5,-2` for flag `flag`.
 pub fn parse_vector(flag: &str, text: &str) -> Result<Vec<f64>, Usage> {
@@ -142,8 +138,8 @@ pub fn parse_params(items: &[String]) -> Result<Vec<(String, f64)>, Usage> {
         .collect()
 }
 
-/// A model built from `--param` and `--variant`.
-pub fn model(args: &ModelArgs) -> Result<(Box<dyn DynModel>, &'static ModelInfo), Usage> {
+/// A model built from `--param` and `--variant`, with its description and variant number.
+pub fn model(args: &ModelArgs) -> Result<(Box<dyn DynModel>, &'static ModelInfo, usize), Usage> {
     let spec = registry::find(&args.system)?;
     let info = spec.info;
     let variant = match &args.variant {
@@ -151,7 +147,7 @@ pub fn model(args: &ModelArgs) -> Result<(Box<dyn DynModel>, &'static ModelInfo)
         None => 0,
     };
     let params = Params::resolve(info, &parse_params(&args.params)?)?;
-    Ok((spec.build(&params, variant)?, info))
+    Ok((spec.build(&params, variant)?, info, variant))
 }
 
 /// The state and input of `xval eval` (`evaluate` checks them).
@@ -270,6 +266,120 @@ pub fn scenario(args: &RunArgs) -> Result<Scenario, Usage> {
         s.tolerances.state = tol;
     }
     Ok(s)
+}
+
+/// The scenario of `xval run` and its resolution, with the flags' combinations checked: a
+/// horizon that is a whole number of steps, outputs that are not inputs, and nothing asked of a
+/// run that `--save-scenario` does not run.
+pub fn run_scenario(args: &RunArgs) -> Result<(Scenario, Resolved), Usage> {
+    let scenario = scenario(args)?;
+    let resolved = scenario.resolve()?;
+    // A horizon that is not a whole number of steps would silently become another one.
+    if (resolved.horizon - scenario.horizon).abs() > 1e-9 * scenario.horizon {
+        let steps = |n: u64| {
+            if n == 1 {
+                "1 step".to_string()
+            } else {
+                format!("{n} steps")
+            }
+        };
+        return Err(Usage(format!(
+            "--t-end {} is not a whole number of steps of --dt {} s ({:.3} steps): give a \
+             multiple of dt, e.g. {} s ({})",
+            Num(scenario.horizon),
+            Num(resolved.engine.dt),
+            scenario.horizon / resolved.engine.dt,
+            Num(resolved.horizon),
+            steps(resolved.ticks)
+        )));
+    }
+    let mut inputs = Vec::new();
+    if let Some(path) = &args.scenario.scenario_file {
+        inputs.push(("--scenario", path.as_path()));
+    }
+    let mut outputs = Vec::new();
+    if let Some(path) = &args.save_scenario {
+        outputs.push(("--save-scenario", path.as_path()));
+    }
+    if let Some(path) = &args.csv {
+        outputs.push(("--csv", path.as_path()));
+    }
+    compare::files::distinct(&inputs, &outputs).map_err(Usage)?;
+    if let Some(path) = &args.save_scenario {
+        // Saving a scenario runs nothing: the outputs of a run cannot come with it.
+        let run_output = [
+            (args.csv.is_some(), "--csv"),
+            (args.output.json, "--json"),
+            (args.check, "--check"),
+        ];
+        if let Some((_, flag)) = run_output.iter().find(|(given, _)| *given) {
+            return Err(Usage(format!(
+                "--save-scenario {} with {flag}: saving a scenario runs nothing, so {flag} \
+                 would be skipped; save first, then `xval run --scenario {} {flag} …`",
+                path.display(),
+                path.display()
+            )));
+        }
+    }
+    Ok((scenario, resolved))
+}
+
+/// The scenario of `xval sweep`: `--stabilization-iterations` is a setting of every run.
+pub fn sweep_scenario(args: &SweepArgs) -> Result<Scenario, Usage> {
+    let mut s = base_scenario(&args.scenario)?;
+    if let Some(n) = args.stabilization_iterations {
+        s.engine.stabilization_iterations = n;
+    }
+    Ok(s)
+}
+
+/// The scenario of `xval front` and `xval tune`: `--tol` is the state tolerance a setting must
+/// meet.
+pub fn tolerated_scenario(args: &ScenarioArgs, tol: Option<f64>) -> Result<Scenario, Usage> {
+    let mut s = base_scenario(args)?;
+    if let Some(tol) = tol {
+        s.tolerances.state = tolerance("--tol", tol)?;
+    }
+    Ok(s)
+}
+
+/// The scenarios of `xval report` (every system's default, or the files of `--scenarios`),
+/// with `--tol` as every run's accuracy tolerance, and the report's options.
+pub fn report_plan(args: &ReportArgs) -> Result<(Vec<Scenario>, ReportOptions), Usage> {
+    let scenarios = match &args.scenarios {
+        Some(dir) => Some(compare::scenario_file::load_dir(dir)?),
+        None => None,
+    };
+    let mut plan = compare::report::plan(scenarios)?;
+    if let Some(tol) = args.tol {
+        let tol = tolerance("--tol", tol)?;
+        for s in &mut plan {
+            s.tolerances.accuracy = tol;
+        }
+    }
+    let options = ReportOptions {
+        quick: args.quick,
+        csv: args.csv,
+    };
+    Ok((plan, options))
+}
+
+/// The runs of `xval bench` (every system's default, or the systems named) and its repetitions.
+pub fn bench_plan(args: &BenchArgs) -> Result<(Vec<Scenario>, BenchSpec), Usage> {
+    let scenarios = if args.systems.is_empty() {
+        None
+    } else {
+        let given: Result<Vec<_>, _> = args
+            .systems
+            .iter()
+            .map(|id| Scenario::default_for(id))
+            .collect();
+        Some(given?)
+    };
+    let spec = BenchSpec {
+        repeat: args.repeat as usize,
+    };
+    Ok((compare::report::plan(scenarios)?, spec))
 }
 
 /// Parses a list of steps `0.01,1/120,5e-3` for flag `flag`: each a positive, finite number.
@@ -464,6 +574,36 @@ pub fn tolerance(flag: &str, value: f64) -> Result<f64, Usage> {
             "{flag} = {value}: must be a finite number > 0"
         )))
     }
+}
+
+/// The baselines' directory: `--baselines DIR` as given, else `tests/baselines` of the nearest
+/// workspace holding the current directory (a directory with `Cargo.toml` and
+/// `tests/baselines`), else of the workspace this binary was built from. The error says where
+/// it looked.
+pub fn baselines_dir(given: Option<&Path>) -> Result<PathBuf, Usage> {
+    if let Some(dir) = given {
+        return Ok(dir.to_path_buf());
+    }
+    let mut looked = Vec::new();
+    let cwd = std::env::current_dir().unwrap_or_else(|_| ".".into());
+    let built_from = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for root in cwd.ancestors().chain([built_from]) {
+        let dir = root.join(compare::baseline::DEFAULT_DIR);
+        if root.join("Cargo.toml").is_file() && dir.is_dir() {
+            return Ok(dir);
+        }
+        if root == cwd || root == built_from {
+            looked.push(dir.display().to_string());
+        }
+    }
+    Err(Usage(format!(
+        "--baselines: no {} found in a workspace above {} nor in {}; give --baselines DIR \
+         (looked in {})",
+        compare::baseline::DEFAULT_DIR,
+        cwd.display(),
+        built_from.display(),
+        looked.join(", ")
+    )))
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use std::process;
 use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 
-use crate::config::Usage;
+use crate::failure::Failure;
 use crate::progress::Bar;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,15 +27,16 @@ pub struct Watch {
 
 impl Watch {
     /// Installs the Ctrl-C handler (once per process).
-    pub fn install(bar: Arc<Bar>, out: PathBuf) -> Result<Arc<Watch>, Usage> {
+    pub fn install(bar: Arc<Bar>, out: PathBuf) -> Result<Arc<Watch>, Failure> {
         let watch = Arc::new(Watch {
             phase: Mutex::new(Phase::Computing),
             bar,
             out,
         });
         let handler = Arc::clone(&watch);
-        ctrlc::set_handler(move || handler.interrupted())
-            .map_err(|e| Usage(format!("cannot watch for Ctrl-C: {e}")))?;
+        ctrlc::set_handler(move || handler.interrupted()).map_err(|e| {
+            Failure::Runtime(anyhow::Error::new(e).context("cannot watch for Ctrl-C"))
+        })?;
         Ok(watch)
     }
 

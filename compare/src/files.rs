@@ -44,6 +44,18 @@ pub struct WriteError {
 }
 
 impl WriteError {
+    /// The path as given is wrong — a directory where a file is wanted, a parent that is a file
+    /// or is missing, a symlink loop, an output that is also an input — rather than the system
+    /// failing to write a right one (a full disk, a permission, an I/O error). xval's own
+    /// refusals are the `io::Error::other` errors of this module; the system's carry a kind.
+    pub fn is_wrong_path(&self) -> bool {
+        use io::ErrorKind::{InvalidFilename, IsADirectory, NotADirectory, NotFound, Other};
+        matches!(
+            self.source.kind(),
+            Other | NotFound | NotADirectory | IsADirectory | InvalidFilename
+        )
+    }
+
     fn new(path: &Path, source: io::Error) -> Self {
         WriteError {
             path: path.to_path_buf(),

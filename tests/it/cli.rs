@@ -116,6 +116,29 @@ fn check_exits_1_when_a_tolerance_is_exceeded() {
     assert_eq!(out.status.code(), Some(0));
 }
 
+/// A full disk is not a typo: a write the system refuses exits with 3 and says why, while a path
+/// xval refuses itself (a directory where a file is wanted) is bad usage, exit 2. `/dev/full`
+/// refuses every write with ENOSPC; xval writes devices directly, never replacing them.
+#[test]
+fn a_failed_write_exits_3_and_a_refused_path_exits_2() {
+    let out = xval(&["run", "pendulum", "--t-end", "1", "--csv", "/dev/full"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(
+        stderr.starts_with("error: --csv: cannot write /dev/full: No space left on device")
+            && stderr.lines().count() == 1,
+        "{stderr}"
+    );
+    use std::os::unix::fs::FileTypeExt;
+    let full = std::fs::metadata("/dev/full").expect("/dev/full exists");
+    assert!(full.file_type().is_char_device(), "/dev/full was replaced");
+    let dir = std::env::temp_dir();
+    let out = xval(&["run", "pendulum", "--t-end", "1", "--csv", dir.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("it is a directory"), "{stderr}");
+}
+
 #[test]
 fn same_command_same_bytes() {
     let args = ["run", "pendulum", "--t-end", "3", "--json", "--no-timings"];

@@ -2,6 +2,8 @@
 //! integrator of the engine's class, all from the identical state, driven by the identical
 //! held input, compared tick by tick.
 
+mod text;
+
 use std::time::{Duration, Instant};
 
 use crate::cpu::ThreadTime;

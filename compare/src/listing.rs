@@ -1,0 +1,81 @@
+//! `xval list`: every system with its states, inputs, parameters and flavours, as a table or
+//! one JSON object.
+
+use analytic::Var;
+use serde_json::{Value, json};
+
+use crate::registry::{SYSTEMS, System};
+use crate::report::table;
+
+fn names(vars: &[Var]) -> Vec<&'static str> {
+    vars.iter().map(|v| v.name).collect()
+}
+
+/// `{"systems": [...]}`: each system's id, exercise, variables, parameters (default, unit,
+/// range), default state, variants and flavours.
+pub fn json() -> Value {
+    let systems: Vec<Value> = SYSTEMS.iter().map(system_json).collect();
+    json!({ "systems": systems })
+}
+
+fn system_json(s: &System) -> Value {
+    let info = s.model.info;
+    let scenario = (s.default_scenario)();
+    let params: serde_json::Map<String, Value> = info
+        .params
+        .iter()
+        .map(|p| (p.name.to_string(), json!(p.default)))
+        .collect();
+    json!({
+        "id": info.id,
+        "exercise": info.exercise,
+        "title": info.title,
+        "kind": info.kind,
+        "states": names(info.states),
+        "inputs": names(info.inputs),
+        "outputs": names(info.outputs),
+        "params": params,
+        "param_order": info.params.iter().map(|p| p.name).collect::<Vec<_>>(),
+        "parameters": info.params.iter().map(|p| json!({
+            "name": p.name, "symbol": p.symbol, "unit": p.unit,
+            "default": p.default, "doc": p.doc,
+            "range": [p.range().0, p.range().1],
+        })).collect::<Vec<_>>(),
+        "default_state": scenario.initial_state,
+        "variants": info.variants.iter().map(|v| v.name).collect::<Vec<_>>(),
+        "flavours": s.flavours.iter().map(|f| f.name).collect::<Vec<_>>(),
+        "energy": info.energy,
+        "path": s.model.path.map(|p| [info.states[p.x].name, info.states[p.y].name]),
+    })
+}
+
+/// One row per system, then a line on the parameters' admitted ranges.
+pub fn text() -> String {
+    let rows: Vec<Vec<String>> = SYSTEMS
+        .iter()
+        .map(|s| {
+            let info = s.model.info;
+            vec![
+                info.id.to_string(),
+                info.exercise.to_string(),
+                format!("({})", names(info.states).join(", ")),
+                format!("({})", names(info.inputs).join(", ")),
+                info.params
+                    .iter()
+                    .map(|p| format!("{}={}", p.name, p.default))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+                s.flavour_names(),
+            ]
+        })
+        .collect();
+    format!(
+        "{}\nparameters: each within 10^±{} × its default in magnitude (×1 for a default of 0; 0 \
+         where the domain admits it); `xval list --json` gives each one's range\n",
+        table(
+            &["id", "ex.", "state", "input", "parameters", "flavours"],
+            &rows
+        ),
+        analytic::PARAM_SPAN.log10()
+    )
+}
