@@ -7,34 +7,9 @@ use analytic::{ModelError, ModelSpec};
 pub use crate::system::System;
 use crate::systems;
 
-/// Every system, in the chapter's order.
-pub static SYSTEMS: &[System] = &[
-    systems::integrator::SYSTEM,
-    systems::second_order::SYSTEM,
-    systems::mass_spring::SYSTEM,
-    systems::servo_position::SYSTEM,
-    systems::servo_velocity::SYSTEM,
-    systems::servo_acceleration::SYSTEM,
-    systems::pendulum::SYSTEM,
-    systems::cart_pole::SYSTEM,
-    systems::cart_pole_kinematic::SYSTEM,
-    systems::cart_pole_high_gain::SYSTEM,
-    systems::segway::SYSTEM,
-    systems::hamilton_pendulum::SYSTEM,
-    systems::omni_robot::SYSTEM,
-    systems::omni_tank::SYSTEM,
-    systems::tank::SYSTEM,
-    systems::car::SYSTEM,
-    systems::car_trailer::SYSTEM,
-    systems::sailboat::SYSTEM,
-    systems::dc_motor::SYSTEM,
-    systems::dc_motor_fan::SYSTEM,
-    systems::rlc::SYSTEM,
-    systems::three_tanks::SYSTEM,
-    systems::pneumatic_cylinder::SYSTEM,
-    systems::fibonacci::SYSTEM,
-    systems::bus_network::SYSTEM,
-];
+/// Every system, in the chapter's order (the list is `compare/src/systems/mod.rs`'s).
+pub static SYSTEMS: &[System] = systems::ALL;
+
 
 /// The system with this id.
 pub fn find(id: &str) -> Result<&'static System, ModelError> {
