@@ -6,6 +6,7 @@ pub mod car_trailer;
 pub mod cart_pole;
 pub mod cart_pole_high_gain;
 pub mod cart_pole_kinematic;
+pub mod damped_pendulum;
 pub mod dc_motor;
 pub mod fibonacci;
 pub mod hamilton_pendulum;

@@ -48,4 +48,5 @@ systems![
     pneumatic_cylinder,
     fibonacci,
     bus_network,
+    damped_pendulum,
 ];

@@ -2,6 +2,7 @@
 
 pub mod car;
 pub mod cart_pole;
+pub mod damped_pendulum;
 pub mod dc_motor;
 pub mod integrator;
 pub mod mass_spring;

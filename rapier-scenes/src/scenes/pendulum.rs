@@ -34,7 +34,8 @@ use crate::error::SceneError;
 use crate::flavour::Flavour;
 use crate::settings::{EngineSettings, Joints};
 use crate::world::{
-    UnwrappedAngle, compared_body, dof, new_world, set_dofs, zero_multibody_damping,
+    UnwrappedAngle, compared_body, dof, new_world, set_dof_damping, set_dofs,
+    zero_multibody_damping,
 };
 
 /// Angular inertia of the impulse-joint bob about its centre, as a fraction of `mℓ²`.
@@ -78,9 +79,23 @@ pub const HAMILTON_MULTIBODY: Flavour = Flavour {
     },
 };
 
+/// What acts at the pivot besides the joint: nothing (the book's pendulum), or a viscous
+/// friction `−b·q̇` (the damped pendulum, `scenes::damped_pendulum`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pivot {
+    /// A frictionless pivot.
+    Free,
+    /// Friction `b` as the multibody joint's own DoF damping (implicit, backward Euler).
+    JointDamping(f64),
+    /// Friction `b` as a torque `−b·q̇` on the bob, computed at the start of each step and
+    /// held over its substeps.
+    Torque(f64),
+}
+
 /// The pendulum of exercise 1.4 in Rapier, state `(q, q̇)`, input torque `u`.
 pub struct PendulumScene {
     pendulum: Pendulum,
+    pivot: Pivot,
     settings: EngineSettings,
     joints: Joints,
     world: PhysicsWorld,
@@ -99,10 +114,26 @@ impl PendulumScene {
         settings: &EngineSettings,
         joints: Joints,
     ) -> Result<Self, SceneError> {
+        Self::with_pivot(params, settings, joints, Pivot::Free)
+    }
+
+    /// A scene with friction `pivot` at the pivot (the damped pendulum); friction as joint
+    /// damping needs a multibody joint.
+    pub fn with_pivot(
+        params: &Params,
+        settings: &EngineSettings,
+        joints: Joints,
+        pivot: Pivot,
+    ) -> Result<Self, SceneError> {
         settings.validate()?;
         let pendulum = Pendulum::from_params(params);
+        assert!(
+            joints == Joints::Multibody || !matches!(pivot, Pivot::JointDamping(_)),
+            "joint damping is a multibody joint's"
+        );
         let mut scene = PendulumScene {
             pendulum,
+            pivot,
             settings: *settings,
             joints,
             world: PhysicsWorld::default(),
@@ -146,6 +177,9 @@ impl PendulumScene {
                     .expect("a single link cannot form a cycle");
                 zero_multibody_damping(&mut world, h);
                 set_dofs(&mut world, &[(h, q, qdot)]);
+                if let Pivot::JointDamping(b) = self.pivot {
+                    set_dof_damping(&mut world, h, b);
+                }
                 Some(h)
             }
         };
@@ -153,6 +187,11 @@ impl PendulumScene {
         self.bob = bob;
         self.angle = UnwrappedAngle::new(q);
         self.audit = Audit::new(&self.settings);
+        match self.pivot {
+            Pivot::Free => {}
+            Pivot::JointDamping(b) => self.audit.intends_multibody_damping(b),
+            Pivot::Torque(_) => self.audit.uses_explicit_forces(),
+        }
     }
 
     /// The bob's body (for tests and the audit).
@@ -169,9 +208,17 @@ impl Stepper for PendulumScene {
     }
 
     fn step(&mut self, u: &[f64]) -> Result<(), StepError> {
+        let torque = match self.pivot {
+            Pivot::Torque(b) => {
+                let mut x = [0.0; 2];
+                self.state(&mut x);
+                u[0] - b * x[1]
+            }
+            Pivot::Free | Pivot::JointDamping(_) => u[0],
+        };
         let bob = &mut self.world.bodies[self.bob];
         bob.reset_torques(false);
-        bob.add_torque(u[0], false);
+        bob.add_torque(torque, false);
         self.world.step();
         self.clock.tick();
         if self.link.is_none() {
