@@ -10,7 +10,6 @@ use crate::systems;
 /// Every system, in the chapter's order (the list is `compare/src/systems/mod.rs`'s).
 pub static SYSTEMS: &[System] = systems::ALL;
 
-
 /// The system with this id.
 pub fn find(id: &str) -> Result<&'static System, ModelError> {
     SYSTEMS
