@@ -16,6 +16,7 @@ pub const AGREE: f64 = 1e-10;
 /// The outcome of the superposition test.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Linearity {
+    /// The system's id.
     pub system: &'static str,
     /// What the harness found; false when no sampled pair lay in the model's domain
     /// (`samples == 0`: untested, never a vacuous pass).
@@ -26,7 +27,9 @@ pub struct Linearity {
     pub worst_residual: f64,
     /// State and input pair where it was reached (`x₁`, `u₁`).
     pub worst_state: Vec<f64>,
+    /// The input of that pair (`u₁`).
     pub worst_input: Vec<f64>,
+    /// Sampled pairs that lay in the model's domain.
     pub samples: usize,
 }
 
@@ -104,14 +107,17 @@ pub fn superposition(model: &dyn DynModel, samples: usize, seed: u64) -> Lineari
 /// Where a variant of a model disagrees with its default variant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Derivation {
+    /// The system's id.
     pub system: &'static str,
     /// The variant compared with the default (`as-printed`, `newton-euler`).
     pub variant: &'static str,
+    /// The default variant it is compared with.
     pub default: &'static str,
     /// True when every component agreed to [`AGREE`] at every sample.
     pub agrees: bool,
     /// One entry per disagreeing component, worst first.
     pub disagreements: Vec<Disagreement>,
+    /// States sampled.
     pub samples: usize,
 }
 
@@ -122,10 +128,13 @@ pub struct Disagreement {
     pub component: &'static str,
     /// Largest relative difference.
     pub worst_relative: f64,
+    /// The state where it was reached.
     pub worst_state: Vec<f64>,
+    /// The input where it was reached.
     pub worst_input: Vec<f64>,
     /// `f` of the default and of the variant there.
     pub default_value: f64,
+    /// `f` of the variant there.
     pub variant_value: f64,
 }
 

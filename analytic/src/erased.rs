@@ -22,6 +22,7 @@ use crate::stepper::Stepper;
 /// ([`DynModel::check_state`], [`ModelInfo::check_input_vector`], or [`crate::evaluate()`],
 /// which checks everything and returns errors).
 pub trait DynModel: Send + Sync {
+    /// The model's description.
     fn info(&self) -> &'static ModelInfo;
     /// `dx = f(t, x, u)`. Lengths must match the model (see [`ModelInfo::check_state_vector`]).
     fn f(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]);
@@ -29,6 +30,7 @@ pub trait DynModel: Send + Sync {
     fn output(&self, x: &[f64], u: &[f64], y: &mut [f64]);
     /// The energy at `x` (of the model's length), when the model has one.
     fn energy(&self, x: &[f64]) -> Option<f64>;
+    /// The energy that drifts are divided by (J, or the model's own unit of energy).
     fn energy_scale(&self) -> f64;
     /// Refuses states outside the model's domain (lengths and finite-ness included).
     fn check_state(&self, x: &[f64]) -> Result<(), ModelError>;
@@ -40,6 +42,7 @@ pub trait DynModel: Send + Sync {
     fn integrator(&self, method: Method, dt: f64, substeps: usize) -> Box<dyn Stepper>;
     /// The converged reference, sampled every `dt` (dense output).
     fn reference(&self, dt: f64, tol: Tolerance) -> Box<dyn Stepper>;
+    /// A boxed copy.
     fn clone_box(&self) -> Box<dyn DynModel>;
 }
 
@@ -116,6 +119,7 @@ type Build = fn(&Params, usize) -> Result<Box<dyn DynModel>, ModelError>;
 /// A registered model: its static description and how to build it.
 #[derive(Clone, Copy)]
 pub struct ModelSpec {
+    /// The model's description.
     pub info: &'static ModelInfo,
     /// [`Model::PATH`] of the model.
     pub path: Option<PlanarPath>,

@@ -14,28 +14,45 @@ pub enum ModelError {
     /// id that differs only in case or by at most two letters, else empty.
     #[error("unknown system '{id}'{suggestion} (known: {known})")]
     UnknownSystem {
+        /// The id as typed.
         id: String,
+        /// ` — did you mean 'ID'?`, or empty.
         suggestion: String,
+        /// The known ids, comma-separated.
         known: String,
     },
     /// The model has no parameter with this name.
     #[error("unknown parameter '{name}' for {system} (parameters: {allowed})")]
     UnknownParam {
+        /// The system's id.
         system: &'static str,
+        /// The name as given.
         name: String,
+        /// The system's parameter names, comma-separated.
         allowed: String,
     },
     /// The same parameter was given twice.
     #[error("parameter '{name}' given twice")]
-    DuplicateParam { name: String },
+    DuplicateParam {
+        /// The parameter's name.
+        name: String,
+    },
     /// A number that must be finite is NaN or infinite.
     #[error("{field} = {}: must be a finite number", Num(*value))]
-    NonFinite { field: String, value: f64 },
+    NonFinite {
+        /// What the number is (`state q`, `parameter g`, `t`).
+        field: String,
+        /// The value given.
+        value: f64,
+    },
     /// A value outside the physical domain of the model.
     #[error("{field} = {}: {allowed}", Num(*value))]
     OutOfDomain {
+        /// What the number is (`parameter m`, `state h1`).
         field: String,
+        /// The value given.
         value: f64,
+        /// What the model admits, in words (`must be > 0 (kg)`).
         allowed: String,
     },
     /// A vector with the wrong number of entries.
@@ -44,17 +61,25 @@ pub enum ModelError {
         if *got == 1 { "entry" } else { "entries" }
     )]
     WrongLength {
+        /// The system's id.
         system: &'static str,
+        /// Which vector (`state`, `input`).
         field: &'static str,
+        /// The model's length.
         expected: usize,
+        /// The length given.
         got: usize,
+        /// The entries' names, comma-separated.
         names: String,
     },
     /// The model has no variant with this name.
     #[error("unknown variant '{name}' for {system} (variants: {allowed})")]
     UnknownVariant {
+        /// The system's id.
         system: &'static str,
+        /// The name as given.
         name: String,
+        /// The system's variant names, comma-separated.
         allowed: String,
     },
 }
@@ -119,25 +144,47 @@ fn edit_distance(a: &str, b: &str) -> usize {
 pub enum StepError {
     /// The state became NaN or infinite.
     NonFinite {
+        /// Simulated time of the failed step (s).
         t: f64,
+        /// The state component's name.
         component: String,
+        /// Its value (NaN or ±inf).
         value: f64,
     },
     /// A state component grew beyond the magnitude the comparator treats as a blow-up (still
     /// finite, but no physical trajectory of the model gets there).
     BlownUp {
+        /// Simulated time of the failed step (s).
         t: f64,
+        /// The state component's name.
         component: String,
+        /// Its value.
         value: f64,
+        /// The magnitude it exceeded.
         bound: f64,
     },
     /// The state left the domain in which the model is defined.
-    LeftDomain { t: f64, reason: String },
+    LeftDomain {
+        /// Simulated time of the failed step (s).
+        t: f64,
+        /// Which bound of the domain was crossed, in words.
+        reason: String,
+    },
     /// The reference integrator gave up (step size underflow, too many steps, stiffness).
-    Integrator { t: f64, reason: String },
+    Integrator {
+        /// Simulated time at which it gave up (s).
+        t: f64,
+        /// The integrator's own reason.
+        reason: String,
+    },
     /// An exact (integer) formulation of a discrete system ran out of range at event `k`:
     /// reported, never wrapped.
-    Overflow { k: u64, reason: String },
+    Overflow {
+        /// The event number.
+        k: u64,
+        /// Which quantity ran out of range.
+        reason: String,
+    },
 }
 
 impl StepError {

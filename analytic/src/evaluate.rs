@@ -9,7 +9,9 @@ use crate::error::ModelError;
 pub struct Evaluation {
     /// `ẋ`, or `x(k+1)` for a discrete model.
     pub f: Vec<f64>,
+    /// The outputs `y = g(x, u)`.
     pub y: Vec<f64>,
+    /// The energy at `x`, when the model has one.
     pub energy: Option<f64>,
 }
 

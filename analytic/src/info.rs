@@ -10,7 +10,9 @@ use crate::num::Num;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
+    /// `ẋ = f(t, x, u)`.
     Continuous,
+    /// `x(k+1) = f(k, x(k), u(k))`.
     Discrete,
 }
 
@@ -90,8 +92,11 @@ pub struct ParamSpec {
     pub name: &'static str,
     /// The book's symbol.
     pub symbol: &'static str,
+    /// SI unit.
     pub unit: &'static str,
+    /// The book's value.
     pub default: f64,
+    /// The values it admits.
     pub domain: Domain,
     /// What it is and where the default comes from.
     pub doc: &'static str,
@@ -142,7 +147,9 @@ impl ParamSpec {
 /// An alternative way of computing `f`: the formula as printed, an independent derivation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct VariantSpec {
+    /// Kebab-case name (`as-printed`).
     pub name: &'static str,
+    /// What it computes, in one line.
     pub doc: &'static str,
 }
 
@@ -153,11 +160,17 @@ pub struct ModelInfo {
     pub id: &'static str,
     /// Seed exercise number (`1.4`) or section (`§1.3`).
     pub exercise: &'static str,
+    /// The system's name, as the chapter calls it.
     pub title: &'static str,
+    /// Continuous or discrete time.
     pub kind: Kind,
+    /// State components, in the book's order.
     pub states: &'static [Var],
+    /// Inputs, in the book's order.
     pub inputs: &'static [Var],
+    /// Outputs `y = g(x, u)`, in the book's order.
     pub outputs: &'static [Var],
+    /// Parameters, in the book's order.
     pub params: &'static [ParamSpec],
     /// Ways to compute `f`; the first is the default one.
     pub variants: &'static [VariantSpec],
@@ -243,7 +256,9 @@ pub(crate) fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {
 /// Bounds `(lo, hi)` per state component and per input, for sampling.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SamplingBox {
+    /// `(lo, hi)` per state component.
     pub states: Vec<(f64, f64)>,
+    /// `(lo, hi)` per input.
     pub inputs: Vec<(f64, f64)>,
 }
 

@@ -59,13 +59,23 @@ pub enum MaxPlusError {
     /// Rows of unequal length, or not as many rows as columns.
     #[error("a max-plus matrix must be square: row {row} has {got} entries, {expected} expected")]
     NotSquare {
+        /// The row (0-based).
         row: usize,
+        /// Its number of entries.
         got: usize,
+        /// The number of rows.
         expected: usize,
     },
     /// An entry that is neither a finite number nor ε.
     #[error("entry ({row}, {col}) = {}: must be a finite number or -inf (ε)", crate::Num(*value))]
-    Entry { row: usize, col: usize, value: f64 },
+    Entry {
+        /// Its row (0-based).
+        row: usize,
+        /// Its column (0-based).
+        col: usize,
+        /// Its value.
+        value: f64,
+    },
 }
 
 /// A square max-plus matrix, entries finite or ε.

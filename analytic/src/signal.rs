@@ -18,30 +18,44 @@ pub enum Signal {
     /// `u = 0`.
     Zero,
     /// `u = value`.
-    Constant { value: f64 },
+    Constant {
+        /// The value held.
+        value: f64,
+    },
     /// `u = before` for `t < at`, `after` from then on.
     Step {
+        /// Switching time, s.
         at: f64,
         #[serde(default)]
+        /// Value before `at`.
         before: f64,
+        /// Value from `at` on.
         after: f64,
     },
     /// `u = offset + amplitude · sin(2π·frequency·t + phase)`.
     Sine {
+        /// Peak amplitude.
         amplitude: f64,
+        /// Frequency, Hz.
         frequency: f64,
         #[serde(default)]
+        /// Phase, rad.
         phase: f64,
         #[serde(default)]
+        /// Constant added.
         offset: f64,
     },
     /// `u = offset ± amplitude`: `+` for the first `duty` fraction of each `period`.
     Square {
+        /// Half the peak-to-peak swing.
         amplitude: f64,
+        /// Period, s.
         period: f64,
         #[serde(default = "half")]
+        /// Fraction of the period spent high.
         duty: f64,
         #[serde(default)]
+        /// Constant added.
         offset: f64,
     },
 }
@@ -54,7 +68,9 @@ fn half() -> f64 {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("input signal '{text}': {reason}")]
 pub struct SignalError {
+    /// The signal as written.
     pub text: String,
+    /// What is wrong with it.
     pub reason: String,
 }
 

@@ -3,8 +3,8 @@
 //! clock charges a preemption to whichever part was running, so the same run's shares flipped
 //! between invocations under load (car/rail harness 1.5 % ↔ 33 %).
 //!
-//! Read through `libc::clock_gettime` on Unix; elsewhere the wall clock stands in (no
-//! thread-CPU clock in `std`).
+//! Read through the `cpu-time` crate (`clock_gettime` on Unix, `GetThreadTimes` on Windows), so
+//! that this crate needs no `unsafe` of its own.
 
 use std::time::Duration;
 
@@ -13,30 +13,10 @@ use std::time::Duration;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub struct ThreadTime(Duration);
 
-#[cfg(unix)]
 impl ThreadTime {
     /// The calling thread's CPU time so far.
     pub fn now() -> Self {
-        let mut ts = libc::timespec {
-            tv_sec: 0,
-            tv_nsec: 0,
-        };
-        // SAFETY: `ts` is a valid, writable `timespec`; CLOCK_THREAD_CPUTIME_ID exists on
-        // every Unix libc supports (POSIX.1-2001), and the call writes only `ts`.
-        let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-        assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
-        ThreadTime(Duration::new(ts.tv_sec as u64, ts.tv_nsec as u32))
-    }
-}
-
-#[cfg(not(unix))]
-impl ThreadTime {
-    /// The wall clock since the first call (no thread-CPU clock here).
-    pub fn now() -> Self {
-        use std::sync::OnceLock;
-        use std::time::Instant;
-        static ORIGIN: OnceLock<Instant> = OnceLock::new();
-        ThreadTime(ORIGIN.get_or_init(Instant::now).elapsed())
+        ThreadTime(cpu_time::ThreadTime::now().as_duration())
     }
 }
 

@@ -2,6 +2,9 @@
 //! harness integrator, counted by a global allocator that tallies per thread (the other tests
 //! of this binary run beside these and allocate as they please).
 
+// A `GlobalAlloc` is `unsafe` by its contract: the one place the xval package allows it.
+#![allow(unsafe_code)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

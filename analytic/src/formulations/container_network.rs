@@ -26,7 +26,9 @@ use crate::systems::three_tanks::EMPTY;
 /// A container: its name and horizontal cross-section, m².
 #[derive(Debug, Clone, PartialEq)]
 pub struct Container {
+    /// The container's name (`h1`).
     pub name: &'static str,
+    /// Its cross-section, m².
     pub area: f64,
 }
 
@@ -34,30 +36,40 @@ pub struct Container {
 /// higher level to the lower.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Canal {
+    /// The two containers it joins (0-based).
     pub between: (usize, usize),
+    /// Its cross-section, m².
     pub section: f64,
 }
 
 /// An outlet of section `section` (m²) from a container to the outside (atmospheric pressure).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Outlet {
+    /// The container it drains (0-based).
     pub container: usize,
+    /// Its cross-section, m².
     pub section: f64,
 }
 
 /// Input `input` (a volumetric flow, m³/s) poured into container `container`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inflow {
+    /// The input that feeds it (0-based).
     pub input: usize,
+    /// The container it fills (0-based).
     pub container: usize,
 }
 
 /// Containers joined by canals, with outlets and inflows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContainerNetwork {
+    /// The containers, in the state's order.
     pub containers: Vec<Container>,
+    /// The canals between them.
     pub canals: Vec<Canal>,
+    /// The outlets to the outside.
     pub outlets: Vec<Outlet>,
+    /// The inflows from the inputs.
     pub inflows: Vec<Inflow>,
     /// Gravitational acceleration, m/s².
     pub g: f64,

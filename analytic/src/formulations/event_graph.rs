@@ -29,16 +29,22 @@ use crate::stepper::Stepper;
 /// A place: upstream and downstream transition (0-based), holding time, initial tokens.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Place {
+    /// Upstream transition (0-based).
     pub from: usize,
+    /// Downstream transition (0-based).
     pub to: usize,
+    /// Holding time.
     pub holding: f64,
+    /// Initial tokens.
     pub tokens: usize,
 }
 
 /// Transitions and the places between them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedEventGraph {
+    /// Number of transitions.
     pub transitions: usize,
+    /// The places between them.
     pub places: Vec<Place>,
 }
 

@@ -29,6 +29,7 @@ pub static SPEC: ModelSpec = ModelSpec::of::<CarTrailer, 6, 2>();
 /// The car-trailer of exercise 1.12, state `(x, y, θ, θ_r, v, δ)`, inputs `(u1, u2)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CarTrailer {
+    /// The car pulling the trailer.
     pub car: Car,
     /// Distance from the hitch to the middle of the trailer's axle, m.
     pub l_r: f64,

@@ -184,6 +184,7 @@ impl CartPoleParams {
 /// The cart-pole of exercise 1.5, state `(x, θ, ẋ, θ̇)`, force `u` on the carriage.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CartPole {
+    /// The cart-pole's parameters.
     pub params: CartPoleParams,
     /// Solve the Newton–Euler system instead of the closed form.
     pub newton_euler: bool,

@@ -33,6 +33,7 @@ pub static SPEC: ModelSpec = ModelSpec::of::<CartPoleHighGain, 4, 1>();
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(non_snake_case)] // the book's K
 pub struct CartPoleHighGain {
+    /// The cart-pole's parameters.
     pub params: CartPoleParams,
     /// Loop gain, N per m/s².
     pub K: f64,

@@ -255,6 +255,7 @@ impl CoSimulated<2, 2> for DcMotor {
 /// The DC motor driving a fan, exercise 1.14 part 2: `T_r = α·ω²`, state `(i, ω)`, input `u`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DcMotorFan {
+    /// The motor driving the fan.
     pub motor: DcMotor,
     /// Fan characteristic `α`, N·m·s².
     pub alpha: f64,

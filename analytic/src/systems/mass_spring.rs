@@ -38,10 +38,15 @@ pub static SPEC: ModelSpec = ModelSpec::of::<MassSpring, 4, 1>();
 /// The two carriages of exercise 1.3, state `(q₁, q₂, q̇₁, q̇₂)`, force `u` on carriage 2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassSpring {
+    /// Mass of carriage 1, kg.
     pub m1: f64,
+    /// Mass of carriage 2, kg.
     pub m2: f64,
+    /// Stiffness of the spring to the wall, N/m.
     pub k1: f64,
+    /// Stiffness of the spring between the carriages, N/m.
     pub k2: f64,
+    /// Viscous friction coefficient, N·s/m.
     pub alpha: f64,
     /// The matrix form (`A·x + B·u`) instead of the component form.
     pub matrix_form: bool,

@@ -141,6 +141,7 @@ impl OmniGeometry {
 /// The omni robot of exercise 1.9, state `(x, y, θ)`, input wheel speeds `(ω1, ω2, ω3)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OmniRobot {
+    /// Wheel layout and radius.
     pub geometry: OmniGeometry,
     /// `A⁻¹(θ)·ω` instead of `r·A⁻¹(θ)·ω`.
     pub as_printed: bool,

@@ -53,7 +53,9 @@ pub enum Loop {
 /// The omni robot looped into a tank, state `(x, y, θ, v)`, inputs `(u1, u2)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OmniTank {
+    /// Wheel layout and radius.
     pub geometry: OmniGeometry,
+    /// Which loop formula (derived or as printed).
     pub formula: Loop,
 }
 

@@ -164,16 +164,27 @@ const PARAMS: &[ParamSpec] = &[
 /// The sailboat of exercise 1.13.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sailboat {
+    /// Wind speed `V`, m/s.
     pub wind: f64,
+    /// Sail lever `r_g`, m.
     pub r_g: f64,
+    /// Rudder lever `r_v`, m.
     pub r_v: f64,
+    /// Sail lift coefficient `α_g`, kg/s.
     pub alpha_g: f64,
+    /// Rudder lift coefficient `α_v`, kg/s.
     pub alpha_v: f64,
+    /// Tangential friction `α_f`, kg/m.
     pub alpha_f: f64,
+    /// Angular friction `α_θ`, kg·m²/s.
     pub alpha_theta: f64,
+    /// Moment of inertia `J`, kg·m².
     pub j: f64,
+    /// Mast-to-rudder distance `ℓ`, m.
     pub l: f64,
+    /// Drift coefficient `β`.
     pub beta: f64,
+    /// Mass `m`, kg.
     pub m: f64,
 }
 

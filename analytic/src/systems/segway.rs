@@ -79,15 +79,20 @@ pub struct Segway {
     pub l: f64,
     /// Gravitational acceleration, m/s².
     pub g: f64,
+    /// Which form of the printed equations.
     pub form: SegwayForm,
 }
 
 /// The book's grouped coefficients `μ₁, μ₂, μ₃, μ_g`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mu {
+    /// `μ₁ = J_M + a²(m + M)`.
     pub mu1: f64,
+    /// `μ₂ = J_p + mℓ²`.
     pub mu2: f64,
+    /// `μ₃ = a·m·ℓ`.
     pub mu3: f64,
+    /// `μ_g = g·ℓ·m`.
     pub mug: f64,
 }
 

@@ -41,9 +41,11 @@ use crate::info::{Domain, Kind, ModelInfo, ParamSpec, Var, VariantSpec};
 use crate::model::Model;
 use crate::params::Params;
 
-/// The registered models.
+/// The position servo (exercise 1.2).
 pub static POSITION_SPEC: ModelSpec = ModelSpec::of::<ServoPosition, 2, 1>();
+/// The velocity servo (exercise 1.2).
 pub static VELOCITY_SPEC: ModelSpec = ModelSpec::of::<ServoVelocity, 2, 1>();
+/// The acceleration servo (exercise 1.2).
 pub static ACCELERATION_SPEC: ModelSpec = ModelSpec::of::<ServoAcceleration, 2, 1>();
 
 /// The motor and its control law, shared by the three servos.
