@@ -14,7 +14,8 @@ use std::sync::Arc;
 
 use analytic::{Kind, ModelInfo, Num};
 use compare::front::{FrontPlan, FrontReport};
-use compare::report::{self, ReportOptions, input_words, sci, table};
+use compare::report::{self, ReportOptions};
+use compare::text::{input_words, sci, table};
 use compare::shard::{Plan, Shard, Shards};
 use compare::sweep::{SweepPlan, SweepReport};
 use compare::{RunOptions, RunReport, SYSTEMS, Verdict};

@@ -50,7 +50,7 @@ impl Bar {
     }
 }
 
-impl compare::report::Progress for Bar {
+impl compare::progress::Progress for Bar {
     fn begin(&self, total: usize) {
         self.lock().total = total;
         if let Some(bar) = &self.bar {

@@ -42,7 +42,8 @@ use serde::Serialize;
 
 use crate::cpu::ThreadTime;
 use crate::error::ScenarioError;
-use crate::report::{Progress, table};
+use crate::progress::Progress;
+use crate::text::table;
 use crate::run::{RunOptions, Timings, add_agreement, run};
 use crate::scenario::{Resolved, Scenario};
 

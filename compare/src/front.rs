@@ -22,7 +22,8 @@ use rapier_scenes::{EngineSettings, Flavour, Joints};
 use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
-use crate::report::{Progress, sci, table};
+use crate::progress::Progress;
+use crate::text::{sci, table};
 use crate::run::{RunOptions, Verdict, run};
 use crate::scenario::{Resolved, Scenario};
 use crate::shard;

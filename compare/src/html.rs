@@ -11,7 +11,8 @@ use std::fmt::Write as _;
 
 use crate::front::FrontReport;
 use crate::plot::{Chart, Mark};
-use crate::report::{Report, sci};
+use crate::report::Report;
+use crate::text::sci;
 use crate::run::{RunReport, Trajectory, Verdict};
 use crate::sweep::{SideKind, SweepReport};
 

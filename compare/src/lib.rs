@@ -32,6 +32,7 @@ pub mod html;
 pub mod local;
 pub mod metrics;
 pub mod plot;
+pub mod progress;
 pub mod registry;
 pub mod report;
 pub mod run;
@@ -42,6 +43,7 @@ pub mod stats;
 pub mod study;
 pub mod sweep;
 pub mod systems;
+pub mod text;
 pub mod trust;
 
 pub use error::ScenarioError;

@@ -19,7 +19,7 @@ use rapier_scenes::{EngineSettings, Flavour};
 use serde::Serialize;
 
 use crate::error::ScenarioError;
-use crate::report::{round, sci, table};
+use crate::text::{round, sci, table};
 use crate::scenario::{MAX_PASSES, Resolved};
 use crate::stats::{LogLogFit, fit_loglog};
 

@@ -20,8 +20,10 @@ use crate::local::{LocalReport, LocalSpec, local};
 use crate::registry::{self, SYSTEMS, System};
 use crate::run::{RunOptions, RunReport, Timings, Verdict, add_agreement, run};
 use crate::scenario::Scenario;
+use crate::progress::Progress;
 use crate::study::{Study, StudyResult};
 use crate::sweep::{FloorCause, SweepReport, SweepSpec, modest_base, sweep};
+use crate::text::{md_table, round, sci, table};
 use crate::trust::Growth;
 
 /// Trajectory samples kept per run for the plots.
@@ -65,18 +67,6 @@ pub struct Report {
     /// Wall-clock figures of the build: written to `timings.json`, left out of `report.json`.
     pub timings: BuildTimings,
 }
-
-/// Told of each piece of work a report finishes (the binary draws a progress bar with it).
-/// Shared by the threads that run the work, hence `&self` and `Sync`.
-pub trait Progress: Sync {
-    /// `total` pieces of work are about to run.
-    fn begin(&self, _total: usize) {}
-    /// One piece of work is finished.
-    fn done(&self, _what: &str) {}
-}
-
-/// No progress shown.
-impl Progress for () {}
 
 /// The runs of a report: every system's default scenario in each of its flavours, or the
 /// given scenarios (one without a flavour stands for all of its system's flavours).
@@ -372,55 +362,6 @@ pub fn build(
     Ok(report)
 }
 
-/// Formats a number for a table: 3 significant digits, `—` for none.
-pub fn sci(value: Option<f64>) -> String {
-    match value {
-        None => "—".to_string(),
-        Some(0.0) => "0".to_string(),
-        Some(v) => format!("{v:.2e}"),
-    }
-}
-
-/// A left-aligned text table with a header rule.
-pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
-    let width = |c: usize| {
-        rows.iter()
-            .map(|r| r[c].chars().count())
-            .chain([header[c].chars().count()])
-            .max()
-            .unwrap_or(0)
-    };
-    let widths: Vec<usize> = (0..header.len()).map(width).collect();
-    let line = |cells: Vec<&str>| {
-        let mut s = String::new();
-        for (c, cell) in cells.iter().enumerate() {
-            let pad = widths[c] - cell.chars().count();
-            s.push_str(cell);
-            if c + 1 < cells.len() {
-                s.push_str(&" ".repeat(pad + 2));
-            }
-        }
-        s.trim_end().to_string()
-    };
-    let mut out = line(header.to_vec());
-    out.push('\n');
-    out.push_str(&line(
-        widths
-            .iter()
-            .map(|&w| "-".repeat(w))
-            .collect::<Vec<_>>()
-            .iter()
-            .map(String::as_str)
-            .collect(),
-    ));
-    for r in rows {
-        out.push('\n');
-        out.push_str(&line(r.iter().map(String::as_str).collect()));
-    }
-    out.push('\n');
-    out
-}
-
 const HEADER: [&str; 11] = [
     "system",
     "ex.",
@@ -577,20 +518,6 @@ fn linearity_rows(report: &Report) -> Vec<Vec<String>> {
             ]
         })
         .collect()
-}
-
-/// Input signals in words: `zero; sine:…`, or `(none)` for a system without inputs.
-pub fn input_words(input: &[String]) -> String {
-    if input.is_empty() {
-        "(none)".to_string()
-    } else {
-        input.join("; ")
-    }
-}
-
-/// `x` rounded to 4 decimals, for printing a state in a sentence.
-pub fn round(x: &[f64]) -> Vec<f64> {
-    x.iter().map(|v| (v * 1e4).round() / 1e4).collect()
 }
 
 /// How a section of the report is drawn.
@@ -859,19 +786,6 @@ pub fn summary_markdown(report: &Report) -> String {
                 r.failures.join("; ")
             );
         }
-    }
-    s
-}
-
-/// A Markdown table.
-fn md_table(header: &[&str], rows: &[Vec<String>]) -> String {
-    let mut s = format!(
-        "| {} |\n|{}\n",
-        header.join(" | "),
-        "---|".repeat(header.len())
-    );
-    for r in rows {
-        s.push_str(&format!("| {} |\n", r.join(" | ")));
     }
     s
 }

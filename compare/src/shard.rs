@@ -29,7 +29,7 @@ use serde_json::Value;
 
 use crate::error::ScenarioError;
 use crate::files::{WriteError, write_atomically};
-use crate::report::Progress;
+use crate::progress::Progress;
 
 /// The `format` of a shard file's header.
 pub const FORMAT: &str = "xval-shard";

@@ -35,7 +35,7 @@ impl From<String> for Cell {
 impl std::fmt::Display for Cell {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Cell::Number(v) => f.write_str(&crate::report::sci(Some(*v))),
+            Cell::Number(v) => f.write_str(&crate::text::sci(Some(*v))),
             Cell::Text(t) => f.write_str(t),
         }
     }

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::accuracy::AccuracyTracker;
 use crate::error::ScenarioError;
-use crate::report::{input_words, sci, table};
+use crate::text::{input_words, sci, table};
 use crate::run::{BLOW_UP, OrderedMap, RunOptions, run};
 use crate::scenario::{Resolved, Scenario};
 use crate::shard;

@@ -26,7 +26,7 @@ use rapier_scenes::{EngineSettings, Flavour};
 use serde::Serialize;
 
 use crate::local::{self, FIELD_SLOPE, LocalFlavour, Point};
-use crate::report::round;
+use crate::text::round;
 use crate::scenario::Resolved;
 use facts::Explains;
 
