@@ -15,9 +15,9 @@ use std::sync::Arc;
 use analytic::{Kind, ModelInfo, Num};
 use compare::front::{FrontPlan, FrontReport};
 use compare::report::{self, ReportOptions};
-use compare::text::{input_words, sci, table};
 use compare::shard::{Plan, Shard, Shards};
 use compare::sweep::{SweepPlan, SweepReport};
+use compare::text::{input_words, sci, table};
 use compare::{RunOptions, RunReport, SYSTEMS, Verdict};
 use serde_json::{Value, json};
 

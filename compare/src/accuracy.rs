@@ -27,7 +27,8 @@
 use analytic::Var;
 use serde::{Deserialize, Serialize};
 
-use crate::run::{Metrics, Verdict};
+use crate::metrics::Metrics;
+use crate::verdict::Verdict;
 
 /// The default accuracy tolerance: each component's error within 1 % of its scale inside the
 /// trust horizon.

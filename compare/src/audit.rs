@@ -4,8 +4,8 @@
 
 use analytic::AuditFlag;
 
-use crate::run::Metrics;
-use crate::scenario::Resolved;
+use crate::metrics::Metrics;
+use crate::resolved::Resolved;
 
 /// The fraction of ticks at which `|E − E(0)|` reaches a new maximum ([`Drift::monotonicity`](crate::metrics::Drift::monotonicity))
 /// above which a drift may be steady. A bounded oscillation sets new maxima only in its first

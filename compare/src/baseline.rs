@@ -24,10 +24,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
 use crate::local::{LocalReport, LocalSpec, local};
-use crate::registry::{SYSTEMS, System};
+use crate::registry::SYSTEMS;
 use crate::run::{RunOptions, RunReport, run};
 use crate::scenario::Scenario;
 use crate::sweep::{SideKind, SweepReport, SweepSpec, modest_base, sweep};
+use crate::system::System;
 
 /// Layout version of a baseline file.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -163,7 +164,7 @@ pub fn measure(
             generator: format!("xval {}", env!("CARGO_PKG_VERSION")),
             verdict: report.verdict.word().to_string(),
             band_verdict: report.band_verdict.word().to_string(),
-            agreement: crate::report::agreement_cell(&report),
+            agreement: crate::report::tables::agreement_cell(&report),
             audit: report.audit.iter().map(|f| f.code.to_string()).collect(),
             metrics,
         });

@@ -43,9 +43,10 @@ use serde::Serialize;
 use crate::cpu::ThreadTime;
 use crate::error::ScenarioError;
 use crate::progress::Progress;
-use crate::text::table;
+use crate::resolved::Resolved;
 use crate::run::{RunOptions, Timings, add_agreement, run};
-use crate::scenario::{Resolved, Scenario};
+use crate::scenario::Scenario;
+use crate::text::table;
 
 /// How a benchmark runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -286,7 +287,7 @@ mod tests {
     /// Structure and consistency only (no time is asserted: machines are noisy).
     #[test]
     fn rows_are_one_run_and_the_share_needs_enough_ticks() {
-        let plan = crate::report::plan(Some(vec![
+        let plan = crate::report::build::plan(Some(vec![
             Scenario::default_for("pendulum").unwrap(),
             Scenario::default_for("dc-motor").unwrap(),
         ]))

@@ -2,7 +2,7 @@
 //! metrics, judges them against tolerances and writes reports.
 //!
 //! ```
-//! use compare::{Scenario, run::{run, RunOptions, Verdict}};
+//! use compare::{Scenario, Verdict, run::{run, RunOptions}};
 //!
 //! let mut scenario = Scenario::default_for("pendulum")?;
 //! scenario.horizon = 1.0;
@@ -28,13 +28,14 @@ pub mod cpu;
 pub mod error;
 pub mod files;
 pub mod front;
-pub mod html;
 pub mod local;
+pub mod lookup;
 pub mod metrics;
 pub mod plot;
 pub mod progress;
 pub mod registry;
 pub mod report;
+pub mod resolved;
 pub mod run;
 pub mod scenario;
 pub mod scenario_file;
@@ -42,11 +43,16 @@ pub mod shard;
 pub mod stats;
 pub mod study;
 pub mod sweep;
+pub mod system;
 pub mod systems;
 pub mod text;
 pub mod trust;
+pub mod verdict;
 
 pub use error::ScenarioError;
-pub use registry::{SYSTEMS, System};
-pub use run::{RunOptions, RunReport, Verdict, run};
-pub use scenario::{Resolved, Scenario, Tolerances};
+pub use registry::SYSTEMS;
+pub use resolved::Resolved;
+pub use run::{RunOptions, RunReport, run};
+pub use scenario::{Scenario, Tolerances};
+pub use system::System;
+pub use verdict::Verdict;

@@ -19,9 +19,10 @@ use rapier_scenes::{EngineSettings, Flavour};
 use serde::Serialize;
 
 use crate::error::ScenarioError;
-use crate::text::{round, sci, table};
-use crate::scenario::{MAX_PASSES, Resolved};
+use crate::resolved::Resolved;
+use crate::scenario::MAX_PASSES;
 use crate::stats::{LogLogFit, fit_loglog};
+use crate::text::{round, sci, table};
 
 /// Samples of the modest default.
 pub const MODEST_SAMPLES: usize = 200;

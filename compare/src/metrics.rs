@@ -3,6 +3,8 @@
 use analytic::Var;
 use serde::Serialize;
 
+use crate::trust::TrustHorizon;
+
 /// Error of one side against the reference, per state component and overall.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ErrorMetrics {
@@ -180,6 +182,38 @@ impl MaxAccumulator {
     pub fn get(self) -> Option<f64> {
         self.0
     }
+}
+
+/// Metrics of one side of the comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SideMetrics {
+    /// What this side is (`rapier impulse`, `semi-implicit-euler h = dt/4`).
+    pub label: String,
+    /// Error against the reference.
+    pub error: ErrorMetrics,
+    /// Drift of the model's energy along this side's trajectory, relative to the model's
+    /// energy scale; `None` when the model has no energy or the input does work.
+    pub energy_drift: Option<Drift>,
+    /// Largest constraint residual, in [`SideMetrics::residual_unit`].
+    pub constraint_residual_max: Option<f64>,
+    pub residual_unit: &'static str,
+}
+
+/// Everything measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    pub engine: SideMetrics,
+    pub same_class: SideMetrics,
+    /// `max_t max_i |x_engine − x_same_class|`: what the engine does differently from plain
+    /// semi-implicit Euler at its substep.
+    pub engine_vs_same_class: f64,
+    /// The reference's own energy drift (how converged it is, for conservative systems).
+    pub reference_energy_drift: Option<Drift>,
+    /// The model's energy scale, J (or the unit of its energy).
+    pub energy_scale: Option<f64>,
+    /// How fast perturbations of the model grow along this trajectory, the window within which
+    /// the state error is judged, and what the engine's divergence is (see [`crate::trust`]).
+    pub trust: TrustHorizon,
 }
 
 #[cfg(test)]

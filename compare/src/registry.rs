@@ -1,14 +1,13 @@
 //! The one table of systems: each model with its second formulations and default scenario.
 //! `xval list`, the report and the tests all iterate over it, so a system is added here once.
 
+use analytic::ModelError;
 use analytic::systems::{
     bus_network, car, car_trailer, cart_pole, cart_pole_high_gain, cart_pole_kinematic, dc_motor,
     fibonacci, integrator, mass_spring, omni_robot, omni_tank, pneumatic_cylinder, rlc, sailboat,
     second_order, segway, servo, tank, three_tanks,
 };
 use analytic::systems::{hamilton_pendulum, pendulum};
-use analytic::{ModelError, ModelSpec};
-use rapier_scenes::Flavour;
 use rapier_scenes::scenes::pendulum as pendulum_scene;
 use rapier_scenes::scenes::{
     car as car_scene, cart_pole as cart_pole_scene, dc_motor as dc_motor_scene,
@@ -18,53 +17,10 @@ use rapier_scenes::scenes::{
     tank as tank_scene,
 };
 
-use crate::error::ScenarioError;
-use crate::scenario::Scenario;
 use crate::study::Study;
+use crate::system::System;
 use crate::systems;
 use crate::systems::beyond_rigid::{self, cosim, discrete, tanks};
-
-/// A system of the chapter: the book's model and its independent second formulations.
-pub struct System {
-    pub model: &'static ModelSpec,
-    /// Second formulations; the first is the default.
-    pub flavours: &'static [Flavour],
-    /// The scenario `xval run <id>` and the report use.
-    pub default_scenario: fn() -> Scenario,
-    /// Experiments specific to this system, run by the report.
-    pub studies: &'static [Study],
-}
-
-impl System {
-    /// The system's id.
-    pub fn id(&self) -> &'static str {
-        self.model.info.id
-    }
-
-    /// The flavour with this name.
-    pub fn flavour(&self, name: &str) -> Result<&'static Flavour, ScenarioError> {
-        self.flavours
-            .iter()
-            .find(|f| f.name == name)
-            .ok_or_else(|| {
-                rapier_scenes::SceneError::UnknownFlavour {
-                    system: self.id().to_string(),
-                    name: name.to_string(),
-                    allowed: self.flavour_names(),
-                }
-                .into()
-            })
-    }
-
-    /// Comma-separated flavour names.
-    pub fn flavour_names(&self) -> String {
-        self.flavours
-            .iter()
-            .map(|f| f.name)
-            .collect::<Vec<_>>()
-            .join(", ")
-    }
-}
 
 /// Every system, in the chapter's order.
 pub static SYSTEMS: &[System] = &[

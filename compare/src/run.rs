@@ -7,15 +7,17 @@ use std::time::{Duration, Instant};
 use crate::cpu::ThreadTime;
 
 use analytic::{Kind, Method, StepError, Stepper};
+use serde::Serialize;
 use serde::ser::SerializeMap;
-use serde::{Deserialize, Serialize};
 
 use crate::accuracy::{Accuracy, AccuracyTracker};
 use crate::error::ScenarioError;
-use crate::metrics::{Drift, DriftAccumulator, ErrorAccumulator, ErrorMetrics, MaxAccumulator};
-use crate::scenario::Resolved;
+use crate::metrics::{DriftAccumulator, ErrorAccumulator, MaxAccumulator, Metrics, SideMetrics};
+use crate::resolved::Resolved;
+use crate::scenario::BLOW_UP;
 use crate::stats::max_abs_diff;
-use crate::trust::{Growth, TrustHorizon, TrustTracker, TwinMethod};
+use crate::trust::{Growth, TrustTracker, TwinMethod};
+use crate::verdict::Verdict;
 
 /// The same-class harness integrator: semi-implicit Euler at the engine's *substep*
 /// `h = dt / substeps` — one Rapier step is that many substeps of semi-implicit Euler — so the
@@ -23,49 +25,11 @@ use crate::trust::{Growth, TrustHorizon, TrustTracker, TwinMethod};
 /// engine adds (constraint softness, stabilisation, solver iterations).
 pub const SAME_CLASS: Method = Method::SemiImplicitEuler;
 
-/// Any state component beyond this magnitude is a blow-up even if still finite — for a
-/// continuous model; a discrete map's states may grow without bound by design (Fibonacci
-/// numbers pass 1e12 at k = 60), and its domain says where it stops.
-///
-/// One bound serves every continuous system because every state of the chapter is an SI
-/// quantity of a machine on a desk or a road: the largest magnitude a registered default
-/// scenario reaches is the pneumatic cylinder's pressure, 1.0e5 Pa, then 715 (the high-gain
-/// cart-pole's sampled loop), 196 rad/s (the DC motors), every other state below 51
-/// (`tests/it/blow_ups.rs` measures them and asserts the bound is ≥ 1e6 × each). An angle of
-/// 1e12 rad is still resolved to 1e-4 rad by an f64, so a trajectory is stopped before its
-/// arithmetic stops meaning anything, and an exponential instability reaches the bound within
-/// a few dozen steps of where it would overflow to ∞.
-pub const BLOW_UP: f64 = 1e12;
-
 /// What a run records besides its metrics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct RunOptions {
     /// How many ticks of the trajectories to keep for plots (evenly spaced; 0 keeps none).
     pub samples: usize,
-}
-
-/// Pass, fail or diverged.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Verdict {
-    /// Every checked metric within its tolerance.
-    Pass,
-    /// A metric exceeded its tolerance (see [`RunReport::failures`]).
-    Fail,
-    /// A side became non-finite, left the model's domain or blew up, or a metric is not
-    /// finite.
-    Diverged,
-}
-
-impl Verdict {
-    /// `pass`, `fail` or `diverged`.
-    pub fn word(self) -> &'static str {
-        match self {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "fail",
-            Verdict::Diverged => "diverged",
-        }
-    }
 }
 
 /// Where and why a run diverged.
@@ -149,38 +113,6 @@ impl Serialize for OrderedMap {
         }
         map.end()
     }
-}
-
-/// Metrics of one side of the comparison.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct SideMetrics {
-    /// What this side is (`rapier impulse`, `semi-implicit-euler h = dt/4`).
-    pub label: String,
-    /// Error against the reference.
-    pub error: ErrorMetrics,
-    /// Drift of the model's energy along this side's trajectory, relative to the model's
-    /// energy scale; `None` when the model has no energy or the input does work.
-    pub energy_drift: Option<Drift>,
-    /// Largest constraint residual, in [`SideMetrics::residual_unit`].
-    pub constraint_residual_max: Option<f64>,
-    pub residual_unit: &'static str,
-}
-
-/// Everything measured.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Metrics {
-    pub engine: SideMetrics,
-    pub same_class: SideMetrics,
-    /// `max_t max_i |x_engine − x_same_class|`: what the engine does differently from plain
-    /// semi-implicit Euler at its substep.
-    pub engine_vs_same_class: f64,
-    /// The reference's own energy drift (how converged it is, for conservative systems).
-    pub reference_energy_drift: Option<Drift>,
-    /// The model's energy scale, J (or the unit of its energy).
-    pub energy_scale: Option<f64>,
-    /// How fast perturbations of the model grow along this trajectory, the window within which
-    /// the state error is judged, and what the engine's divergence is (see [`crate::trust`]).
-    pub trust: TrustHorizon,
 }
 
 /// Seconds spent, as the running thread's CPU time ([`crate::cpu`]: a preemption adds none, so

@@ -30,11 +30,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::accuracy::AccuracyTracker;
 use crate::error::ScenarioError;
-use crate::text::{input_words, sci, table};
-use crate::run::{BLOW_UP, OrderedMap, RunOptions, run};
-use crate::scenario::{Resolved, Scenario};
+use crate::resolved::Resolved;
+use crate::run::{OrderedMap, RunOptions, run};
+use crate::scenario::BLOW_UP;
+use crate::scenario::Scenario;
 use crate::shard;
 use crate::stats::{LogLogFit, fit_loglog, max_abs_diff};
+use crate::text::{input_words, sci, table};
 use crate::trust::{TrustHorizon, TrustTracker};
 
 /// Local slopes within the asymptotic range agree with its fitted order to this, relative

@@ -281,7 +281,7 @@ fn the_blow_up_bound_is_far_above_every_default_scenario() {
     );
     for (run, max) in &largest {
         assert!(
-            compare::run::BLOW_UP >= 1e6 * max,
+            compare::scenario::BLOW_UP >= 1e6 * max,
             "{run}: |x| reaches {max:e}, too close to the blow-up bound"
         );
     }

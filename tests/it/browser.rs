@@ -229,7 +229,7 @@ fn the_checks_catch_a_console_error_an_empty_plot_and_a_remote_script() {
         return;
     };
     let page = Path::new(env!("CARGO_TARGET_TMPDIR")).join("broken.html");
-    let mut html = compare::html::render_page_for_test(
+    let mut html = compare::report::html::render_page_for_test(
         "<figure class=\"plot\" data-plot=\"empty\"><svg width=\"200\" height=\"100\"></svg></figure>\
          <script>console.error(\"deliberate\");</script>",
     );

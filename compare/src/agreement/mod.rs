@@ -26,8 +26,8 @@ use rapier_scenes::{EngineSettings, Flavour};
 use serde::Serialize;
 
 use crate::local::{self, FIELD_SLOPE, LocalFlavour, Point};
+use crate::resolved::Resolved;
 use crate::text::round;
-use crate::scenario::Resolved;
 use facts::Explains;
 
 /// `agree`, `disagree` or `inconclusive`.

@@ -9,8 +9,9 @@ use super::scenario;
 use super::servo::one_substep;
 use super::toolkit::{Outcome, Side, fit, overrides, resolve, slope_finding, stepper, track};
 use crate::error::ScenarioError;
+use crate::resolved::Resolved;
 use crate::run::{RunOptions, run};
-use crate::scenario::{Resolved, Scenario, Tolerances};
+use crate::scenario::{Scenario, Tolerances};
 use crate::stats::max_abs_diff;
 use crate::study::{Cell, Study, StudyResult};
 

@@ -5,8 +5,8 @@
 use analytic::{Method, Stepper};
 
 use crate::error::ScenarioError;
-use crate::run::BLOW_UP;
-use crate::scenario::{Resolved, Scenario};
+use crate::resolved::Resolved;
+use crate::scenario::{BLOW_UP, Scenario};
 use crate::stats::{LogLogFit, fit_loglog};
 use crate::study::Cell;
 

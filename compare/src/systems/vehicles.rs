@@ -220,7 +220,7 @@ fn resolved(
     flavour: &str,
     dt: f64,
     quick: bool,
-) -> Result<crate::scenario::Resolved, ScenarioError> {
+) -> Result<crate::resolved::Resolved, ScenarioError> {
     let mut s = Scenario::default_for(system)?;
     s.flavour = Some(flavour.to_string());
     s.engine.dt = dt;

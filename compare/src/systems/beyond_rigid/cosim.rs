@@ -34,8 +34,9 @@ use analytic::{StepError, Stepper};
 use rapier_scenes::{EngineSettings, Flavour};
 
 use crate::error::ScenarioError;
+use crate::resolved::Resolved;
 use crate::run::SAME_CLASS;
-use crate::scenario::{Resolved, Scenario};
+use crate::scenario::Scenario;
 use crate::stats::fit_loglog;
 use crate::study::{Cell, StudyResult};
 

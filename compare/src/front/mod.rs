@@ -23,10 +23,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::ScenarioError;
 use crate::progress::Progress;
-use crate::text::{sci, table};
-use crate::run::{RunOptions, Verdict, run};
-use crate::scenario::{Resolved, Scenario};
+use crate::resolved::Resolved;
+use crate::run::{RunOptions, run};
+use crate::scenario::Scenario;
 use crate::shard;
+use crate::text::{sci, table};
+use crate::verdict::Verdict;
+
+pub mod cost;
+use cost::work;
 
 /// The settings a front or a tune explores.
 #[derive(Clone)]
@@ -139,11 +144,6 @@ impl Grid {
         }
         Ok(())
     }
-}
-
-/// Solver passes over the bodies per simulated second (see the module doc).
-pub fn work(s: &EngineSettings) -> f64 {
-    s.substeps as f64 * (s.pgs_iterations + 1 + s.stabilization_iterations) as f64 / s.dt
 }
 
 /// One setting and what it gave.

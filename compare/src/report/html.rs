@@ -9,12 +9,14 @@
 
 use std::fmt::Write as _;
 
+use super::model::Report;
+use super::tables::{agreement_cell, worst_component};
 use crate::front::FrontReport;
 use crate::plot::{Chart, Mark};
-use crate::report::Report;
-use crate::text::sci;
-use crate::run::{RunReport, Trajectory, Verdict};
+use crate::run::{RunReport, Trajectory};
 use crate::sweep::{SideKind, SweepReport};
+use crate::text::sci;
+use crate::verdict::Verdict;
 
 /// Plot size in px.
 const W: u32 = 440;
@@ -158,7 +160,7 @@ fn overview(h: &mut String, report: &Report) {
             })
             .collect();
         let flags: Vec<&str> = r.audit.iter().map(|f| f.code).collect();
-        let (worst, tolerance) = crate::report::worst_component(&r.accuracy);
+        let (worst, tolerance) = worst_component(&r.accuracy);
         let order = fitted_order(report, r.system, r.scenario.flavour)
             .map_or("—".to_string(), |slope| format!("{slope:.2}"));
         let _ = writeln!(
@@ -171,7 +173,7 @@ fn overview(h: &mut String, report: &Report) {
             r.agreement
                 .as_ref()
                 .map_or("inconclusive".to_string(), |a| a.verdict.to_string()),
-            escape(&crate::report::agreement_cell(r)),
+            escape(&agreement_cell(r)),
             verdict_cell(r),
             escape(&worst),
             escape(&tolerance),
