@@ -27,6 +27,7 @@ use crate::resolved::Resolved;
 use crate::run::{RunOptions, run};
 use crate::scenario::Scenario;
 use crate::shard;
+use crate::stats::spearman;
 use crate::text::{sci, table};
 use crate::verdict::Verdict;
 
@@ -693,38 +694,6 @@ fn shell_command(args: &[String]) -> String {
         .join(" ")
 }
 
-/// Spearman rank correlation; `None` with fewer than 3 points or no spread.
-fn spearman(a: &[f64], b: &[f64]) -> Option<f64> {
-    if a.len() < 3 || a.len() != b.len() {
-        return None;
-    }
-    let ranks = |v: &[f64]| {
-        let mut idx: Vec<usize> = (0..v.len()).collect();
-        idx.sort_by(|&i, &j| v[i].total_cmp(&v[j]));
-        let mut r = vec![0.0; v.len()];
-        let mut k = 0;
-        while k < idx.len() {
-            // Ties share their mean rank.
-            let mut end = k;
-            while end + 1 < idx.len() && v[idx[end + 1]] == v[idx[k]] {
-                end += 1;
-            }
-            for &i in &idx[k..=end] {
-                r[i] = (k + end) as f64 / 2.0;
-            }
-            k = end + 1;
-        }
-        r
-    };
-    let (ra, rb) = (ranks(a), ranks(b));
-    let n = a.len() as f64;
-    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
-    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
-    let va: f64 = ra.iter().map(|x| (x - ma).powi(2)).sum();
-    let vb: f64 = rb.iter().map(|y| (y - mb).powi(2)).sum();
-    (va > 0.0 && vb > 0.0).then(|| cov / (va * vb).sqrt())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -759,15 +728,6 @@ mod tests {
         mark_pareto(&mut p);
         let on: Vec<bool> = p.iter().map(|p| p.pareto).collect();
         assert_eq!(on, [true, true, false, false, false, true]);
-    }
-
-    #[test]
-    fn spearman_of_monotone_data_is_one() {
-        assert_eq!(
-            spearman(&[1.0, 2.0, 3.0, 4.0], &[10.0, 20.0, 35.0, 99.0]),
-            Some(1.0)
-        );
-        assert_eq!(spearman(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0]), Some(-1.0));
     }
 
     #[test]
