@@ -1,8 +1,8 @@
 //! Speed–accuracy fronts over engine settings (dt × substeps × stabilisation iterations ×
 //! velocity iterations × flavour), and `tune`: the cheapest setting that meets a tolerance.
 //!
-//! Every setting is a full [`run`](crate::run::run) of the scenario — the same code path, tolerances and trust
-//! horizon as `xval run` — so a setting `tune` returns passes `xval run` with those flags
+//! Every setting is a full [`run`](crate::run::run) of the scenario — the same code path,
+//! tolerances and trust horizon as `xval run` — so a setting `tune` returns passes `xval run` with those flags
 //! (`Chosen::args` are those flags).
 //!
 //! **Cost.** The deterministic cost of a setting is its *solver work*: passes over the bodies

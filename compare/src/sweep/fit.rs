@@ -21,7 +21,9 @@ pub const FLOOR_MARGIN: f64 = 10.0;
 /// Errors above this fraction of a component's scale (see [`crate::accuracy`]: declared, or
 /// the reference's range over the measured horizon) are not small: the side does not track
 /// the model there, and such points are left out of the fit. The fit itself runs on
-/// `max_i |e_i(T)| / s_i` ([`SweepPoint::error_final_scaled`]), so each component is judged
+/// `max_i |e_i(T)| / s_i`
+/// ([`SweepPoint::error_final_scaled`](super::results::SweepPoint::error_final_scaled)), so
+/// each component is judged
 /// against its own size: a dc-motor started at rest, whose current swings through ~170 A while
 /// its ω stays below 200 rad/s, is no longer measured against `max(1, ‖x0‖∞) = 1` (issue 12 §5).
 pub const SATURATION: f64 = 0.1;

@@ -82,7 +82,7 @@ pub struct SweepReport {
     pub initial_state: Vec<f64>,
     pub input: Vec<String>,
     /// The horizon the errors are measured at: the scenario's, or half the trust horizon when
-    /// that is shorter (see [`sweep`]).
+    /// that is shorter (see [`sweep`](super::plan::sweep)).
     pub horizon: f64,
     /// The scenario's horizon, when the trust horizon made the sweep measure earlier.
     #[serde(skip_serializing_if = "Option::is_none")]
