@@ -4,7 +4,7 @@
 use analytic::{Evaluation, Kind, ModelInfo};
 use serde::Serialize;
 
-use crate::report::table;
+use crate::text::table;
 
 /// One evaluation of a system's model, ready to print.
 ///

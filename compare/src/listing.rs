@@ -5,7 +5,7 @@ use analytic::Var;
 use serde_json::{Value, json};
 
 use crate::registry::{SYSTEMS, System};
-use crate::report::table;
+use crate::text::table;
 
 fn names(vars: &[Var]) -> Vec<&'static str> {
     vars.iter().map(|v| v.name).collect()

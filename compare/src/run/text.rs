@@ -5,8 +5,8 @@ use analytic::Num;
 use super::{OrderedMap, RunReport, ScenarioEcho, Verdict};
 use crate::accuracy::Accuracy;
 use crate::metrics::Drift;
-use crate::report::{input_words, sci, table};
 use crate::sweep::trust_line;
+use crate::text::{input_words, sci, table};
 use crate::trust::Growth;
 
 /// `n` and the noun, plural unless `n` is 1 (`1 step`, `2 steps`).

@@ -8,8 +8,9 @@ use analytic::{Method, Signal, Stepper, Tolerance};
 use rapier_scenes::{EngineSettings, SceneError};
 
 use crate::error::ScenarioError;
-use crate::run::BLOW_UP;
-use crate::scenario::{Resolved, Scenario, Tolerances};
+use crate::resolved::Resolved;
+use crate::scenario::BLOW_UP;
+use crate::scenario::{Scenario, Tolerances};
 use crate::stats::{LogLogFit, fit_loglog};
 use crate::study::Cell;
 

@@ -6,8 +6,9 @@ use analytic::systems::cart_pole::CartPoleParams;
 use rapier_scenes::EngineSettings;
 
 use crate::error::ScenarioError;
+use crate::resolved::Resolved;
 use crate::run::{RunOptions, run};
-use crate::scenario::{Resolved, Scenario};
+use crate::scenario::Scenario;
 use crate::stats::max_abs_diff;
 use crate::study::{Cell, StudyResult};
 use crate::systems::toolkit::{
