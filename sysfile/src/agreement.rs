@@ -4,7 +4,7 @@
 use std::fmt;
 
 use analytic::sample::{SplitMix64, draw};
-use analytic::{DynModel, Num};
+use analytic::{DynModel, Num, SamplingBox};
 
 /// Where two fields differ beyond the tolerance, in words a student reads.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,23 +49,23 @@ pub struct FieldAgreement {
 }
 
 /// Compares `a` and `b` (same states and inputs) at `samples` states and inputs drawn from
-/// `a`'s sampling box with `seed`: every component must satisfy `|a − b| ≤ tol·(1 + |b|)`.
+/// `bounds` with `seed`: every component must satisfy `|a − b| ≤ tol·(1 + |b|)`.
 /// The error names the first component and state where they differ.
 pub fn compare_fields(
     a: &dyn DynModel,
     b: &dyn DynModel,
+    bounds: &SamplingBox,
     samples: usize,
     seed: u64,
     tol: f64,
 ) -> Result<FieldAgreement, FieldMismatch> {
     let info = a.info();
     let n = info.n();
-    let bounds = a.sampling_box();
     let mut rng = SplitMix64::new(seed);
     let (mut fa, mut fb) = (vec![0.0; n], vec![0.0; n]);
     let mut worst = 0.0f64;
     for sample in 0..samples {
-        let Some((x, u)) = draw(a, &bounds, &mut rng) else {
+        let Some((x, u)) = draw(a, bounds, &mut rng) else {
             continue;
         };
         a.f(0.0, &x, &u, &mut fa);
