@@ -326,7 +326,10 @@ impl Parser {
             Some(Tok::Op('(')) => {
                 self.pos += 1;
                 let inner = self.binary(1)?;
+                let close = self.here();
                 self.expect(')')?;
+                // The parentheses belong to the subexpression: messages quote them.
+                self.spans[inner] = (span.0, close.1);
                 Ok(inner)
             }
             Some(Tok::Op(c)) => Err(self.err(span, format!("unexpected '{c}'"))),

@@ -99,6 +99,8 @@ pub(crate) struct Located {
     /// TOML string has escapes, and then `base` is the string's opening quote.
     base: usize,
     exact: bool,
+    /// The expression as written (escapes resolved).
+    text: String,
 }
 
 /// The Lagrangian section, parsed.
@@ -155,7 +157,12 @@ impl Ctx<'_> {
         let inner = self.src.get(r.start + 1..r.end.saturating_sub(1));
         let exact = inner == Some(s.get_ref().as_str());
         let base = if exact { r.start + 1 } else { r.start };
-        let loc = |e: Expr| Located { expr: e, base, exact };
+        let loc = |e: Expr| Located {
+            expr: e,
+            base,
+            exact,
+            text: s.get_ref().clone(),
+        };
         Expr::parse(s.get_ref())
             .map(loc)
             .map_err(|e| self.expr_error(field, s.get_ref(), base, exact, &e))
@@ -291,7 +298,9 @@ impl SystemFile {
                 ),
             ));
         }
-        let params = &raw.params.0;
+        // In the file's order (a TOML table's keys come sorted).
+        let mut params: Vec<&(String, Spanned<f64>)> = raw.params.0.iter().collect();
+        params.sort_by_key(|(_, v)| v.span().start);
         // Names: identifiers, not reserved, each declared once among states, inputs, params.
         let mut seen: Vec<(String, &'static str)> = Vec::new();
         let mut declare = |field: &'static str, s: &Spanned<String>| -> Result<(), FileError> {
@@ -312,7 +321,7 @@ impl SystemFile {
         for s in inputs {
             declare("input", s)?;
         }
-        for (name, value) in params {
+        for &(name, value) in &params {
             declare("parameter", &Spanned::new(value.span(), name.clone()))?;
             if !value.get_ref().is_finite() {
                 return Err(ctx.span(
@@ -596,13 +605,7 @@ impl SystemFile {
     }
 
     fn text_of(&self, loc: &Located) -> String {
-        // The expression's text, re-read from the file where it sits there unescaped.
-        let n = loc.expr.spans.iter().map(|s| s.1).max().unwrap_or(0);
-        if loc.exact {
-            self.src.get(loc.base..loc.base + n).unwrap_or("").to_string()
-        } else {
-            String::new()
-        }
+        loc.text.clone()
     }
 
     /// `f` (and the Lagrangian's generalised forces) at `x₀`, `u = 0`, `t = 0`: no division by

@@ -25,6 +25,7 @@
 //! L = "0.5*m*l^2*qdot^2 + m*g*l*cos(q)"
 //! Q = ["u"]
 //! "#;
+//! use analytic::DynModel;
 //! let file = sysfile::SystemFile::parse("my-pendulum.toml", src)?;
 //! let model = file.build_default(0)?;
 //! let mut dx = [0.0; 2];
