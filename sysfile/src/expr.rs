@@ -541,7 +541,7 @@ pub enum EvalIssue {
 }
 
 #[inline(always)]
-fn apply1<T: Scalar>(f: F1, a: T) -> T {
+pub(crate) fn apply1<T: Scalar>(f: F1, a: T) -> T {
     let v = a.re();
     match f {
         F1::Neg => a.neg(),
@@ -587,7 +587,7 @@ fn sign(v: f64) -> f64 {
 }
 
 #[inline(always)]
-fn apply2<T: Scalar>(f: F2, a: T, b: T) -> T {
+pub(crate) fn apply2<T: Scalar>(f: F2, a: T, b: T) -> T {
     match f {
         F2::Add => a.add(b),
         F2::Sub => a.sub(b),
@@ -617,6 +617,11 @@ impl Compiled {
         self.ops.push(op);
         self.spans.push(span);
         self.ops.len() - 1
+    }
+
+    /// The nodes, root last.
+    pub(crate) fn ops(&self) -> &[Op] {
+        &self.ops
     }
 
     /// The expression is one state component (`f = ["qdot", …]`): its index.

@@ -45,6 +45,7 @@ pub mod file;
 pub mod integrate;
 pub mod lagrangian;
 pub mod model;
+pub mod tape;
 
 pub use agreement::{FieldMismatch, compare_fields};
 pub use error::{ErrorKind, FileError};

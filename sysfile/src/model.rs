@@ -9,12 +9,15 @@ use crate::expr::{Compiled, ExprError, Sym};
 use crate::file::{Located, SystemFile};
 use crate::integrate::{FileStep, padded_reference};
 use crate::lagrangian::LagrangianField;
+use crate::tape::Tape;
 
 /// The compiled expressions of one file at one set of parameter values.
 #[derive(Debug)]
 pub(crate) struct Inner {
     pub info: &'static ModelInfo,
     pub f: Vec<Compiled>,
+    /// `f` as one program.
+    pub tape: Tape,
     pub energy: Option<Compiled>,
     pub energy_scale: f64,
     pub outputs: Vec<Compiled>,
@@ -94,6 +97,7 @@ impl FileModel {
         Ok(FileModel {
             inner: Arc::new(Inner {
                 info,
+                tape: Tape::new(&f),
                 f,
                 energy,
                 energy_scale,
@@ -113,6 +117,11 @@ impl FileModel {
         &self.inner.f
     }
 
+    /// Instructions of the program computing `f` (after sharing common subexpressions).
+    pub fn tape_len(&self) -> usize {
+        self.inner.tape.len()
+    }
+
     /// The Lagrangian's field, when the file has one.
     pub fn lagrangian(&self) -> Option<&LagrangianField> {
         self.lagrangian.as_deref()
@@ -123,11 +132,7 @@ impl FileModel {
     pub fn eval_f(&self, t: f64, x: &[f64], u: &[f64], dx: &mut [f64]) {
         match (&self.lagrangian, self.use_lagrangian) {
             (Some(l), true) => l.field(t, x, u, dx),
-            _ => {
-                for (d, e) in dx.iter_mut().zip(&self.inner.f) {
-                    *d = e.eval(x, u, t);
-                }
-            }
+            _ => self.inner.tape.eval(x, u, t, dx),
         }
     }
 }

@@ -127,3 +127,11 @@ fn pendulum_file_steps_like_the_built_in() {
 fn cart_pole_file_steps_like_the_built_in() {
     check_trajectories("cart-pole", "cart-pole", 0.01, 2000);
 }
+
+#[test]
+fn tape_lengths_for_the_record() {
+    for name in ["pendulum", "cart-pole", "segway"] {
+        let m = example(name).build_default(0).unwrap();
+        println!("{name}: {} instructions", m.tape_len());
+    }
+}
