@@ -46,6 +46,8 @@ struct RawSystem {
     /// The states semi-implicit Euler updates last (positions); default: every state whose
     /// `f` is another state (`f = ["qdot", …]`), or the Lagrangian's coordinates.
     positions: Option<Names>,
+    /// The box formula checks sample states from, `[lo, hi]` per state (default `[-2, 2]`).
+    sample: Option<Spanned<Vec<[f64; 2]>>>,
 }
 
 /// `[params]` in the file's order.
@@ -127,6 +129,7 @@ pub struct SystemFile {
     pub(crate) outputs: Vec<Located>,
     pub(crate) lagrangian: Option<LagrangianSrc>,
     default_state: Vec<f64>,
+    pub(crate) sample: Vec<(f64, f64)>,
 }
 
 /// The parse context: the file's name and text, for locating errors.
@@ -373,6 +376,26 @@ impl SystemFile {
                 ));
             }
         }
+        let sample = match &sys.sample {
+            None => vec![(-2.0, 2.0); states.len()],
+            Some(b) => {
+                if b.get_ref().len() != states.len() {
+                    return Err(ctx.span(
+                        b,
+                        ErrorKind::WrongCount,
+                        format!("system.sample has {} entries; expected {}, one [lo, hi] per state", b.get_ref().len(), states.len()),
+                    ));
+                }
+                if let Some([lo, hi]) = b.get_ref().iter().find(|[lo, hi]| !(lo.is_finite() && hi.is_finite() && lo < hi)) {
+                    return Err(ctx.span(
+                        b,
+                        ErrorKind::NonFinite,
+                        format!("system.sample [{}, {}]: each box is [lo, hi] with finite lo < hi", Num(*lo), Num(*hi)),
+                    ));
+                }
+                b.get_ref().iter().map(|&[lo, hi]| (lo, hi)).collect()
+            }
+        };
         let model = raw.model.get_ref();
         count("model.f", &model.f, states.len(), "state")?;
         let f = model
@@ -545,6 +568,7 @@ impl SystemFile {
             outputs,
             lagrangian,
             default_state: x0.iter().map(|v| *v.get_ref()).collect(),
+            sample,
         };
         // Every name resolves, and every f is finite at x₀ (u = 0, t = 0), with the defaults.
         let defaults = Params::defaults(info);

@@ -20,6 +20,7 @@ pub(crate) struct Inner {
     pub tape: Tape,
     pub energy: Option<Compiled>,
     pub energy_scale: f64,
+    pub sample: Vec<(f64, f64)>,
     pub outputs: Vec<Compiled>,
 }
 
@@ -101,6 +102,7 @@ impl FileModel {
                 f,
                 energy,
                 energy_scale,
+                sample: file.sample.clone(),
                 outputs,
             }),
             lagrangian,
@@ -166,7 +168,7 @@ impl DynModel for FileModel {
 
     fn sampling_box(&self) -> SamplingBox {
         SamplingBox {
-            states: vec![(-2.0, 2.0); self.inner.info.n()],
+            states: self.inner.sample.clone(),
             inputs: vec![(-1.0, 1.0); self.inner.info.m()],
         }
     }

@@ -135,3 +135,30 @@ fn tape_lengths_for_the_record() {
         println!("{name}: {} instructions", m.tape_len());
     }
 }
+
+/// The file's `f` against its own Lagrangian: `Ok(worst)` or the mismatch.
+fn f_vs_lagrangian(name: &str) -> Result<f64, sysfile::FieldMismatch> {
+    let file = example(name);
+    let f = file.build_default(0).unwrap();
+    let lag = file.build_default(1).unwrap();
+    compare_fields(&f, &lag, &f.sampling_box(), SAMPLES, 16, FIELD_TOL).map(|r| r.worst)
+}
+
+#[test]
+fn systems_not_in_the_book_agree_with_their_lagrangians() {
+    for name in ["double-pendulum", "acrobot", "elastic-pendulum", "pendulum", "cart-pole", "segway"] {
+        let worst = f_vs_lagrangian(name).unwrap_or_else(|e| panic!("{name}: {e}"));
+        println!("{name}: f vs its Lagrangian, worst {worst:e} over {SAMPLES} samples");
+    }
+}
+
+#[test]
+fn the_teaching_files_disagree_and_name_the_component() {
+    let e = f_vs_lagrangian("double-pendulum-wrong").unwrap_err();
+    assert_eq!(e.component, "q2dot", "{e}");
+    println!("double-pendulum-wrong: {e}");
+    let e = f_vs_lagrangian("acrobot-wrong").unwrap_err();
+    // q1'' is computed from q2'', so the slip shows in both; the first one in state order.
+    assert!(["q1dot", "q2dot"].contains(&e.component), "{e}");
+    println!("acrobot-wrong: {e}");
+}
