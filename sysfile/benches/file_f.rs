@@ -9,11 +9,21 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 fn models(name: &str, id: &str) -> (Box<dyn DynModel>, Box<dyn DynModel>, Vec<f64>) {
-    let path = format!("{}/../examples/systems/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../examples/systems/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let file = sysfile::SystemFile::load(&path).unwrap();
     let spec = registry::find(id).unwrap();
-    let values: Vec<(String, f64)> = file.info().params.iter().map(|p| (p.name.to_string(), p.default)).collect();
-    let book = spec.build(&Params::resolve(spec.info, &values).unwrap(), 0).unwrap();
+    let values: Vec<(String, f64)> = file
+        .info()
+        .params
+        .iter()
+        .map(|p| (p.name.to_string(), p.default))
+        .collect();
+    let book = spec
+        .build(&Params::resolve(spec.info, &values).unwrap(), 0)
+        .unwrap();
     let x0 = file.default_state().to_vec();
     (Box::new(file.build_default(0).unwrap()), book, x0)
 }

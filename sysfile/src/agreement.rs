@@ -72,7 +72,7 @@ pub fn compare_fields(
         b.f(0.0, &x, &u, &mut fb);
         for i in 0..n {
             let d = (fa[i] - fb[i]).abs() / (1.0 + fb[i].abs());
-            if !(d <= tol) {
+            if d.is_nan() || d > tol {
                 let at = info
                     .states
                     .iter()

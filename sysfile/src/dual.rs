@@ -149,7 +149,11 @@ impl Scalar for HyperDual {
     }
     fn powc(self, c: f64) -> Self {
         let a = self.re;
-        self.chain(a.powf(c), c * a.powf(c - 1.0), c * (c - 1.0) * a.powf(c - 2.0))
+        self.chain(
+            a.powf(c),
+            c * a.powf(c - 1.0),
+            c * (c - 1.0) * a.powf(c - 2.0),
+        )
     }
     fn pow(self, o: Self) -> Self {
         // a^b = exp(b·ln a)

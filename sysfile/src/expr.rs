@@ -342,7 +342,10 @@ impl Parser {
             let known: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).collect();
             return Err(ExprError {
                 span: name_span,
-                message: format!("unknown function '{name}' (functions: {})", known.join(", ")),
+                message: format!(
+                    "unknown function '{name}' (functions: {})",
+                    known.join(", ")
+                ),
                 kind: ExprErrorKind::UnknownSymbol,
             });
         };
@@ -422,10 +425,13 @@ impl Expr {
 
     /// The names the expression uses (with their spans), functions excluded.
     pub fn names(&self) -> impl Iterator<Item = (&str, Span)> {
-        self.nodes.iter().zip(&self.spans).filter_map(|(n, &s)| match n {
-            Node::Name(name) => Some((name.as_str(), s)),
-            _ => None,
-        })
+        self.nodes
+            .iter()
+            .zip(&self.spans)
+            .filter_map(|(n, &s)| match n {
+                Node::Name(name) => Some((name.as_str(), s)),
+                _ => None,
+            })
     }
 
     /// Resolves every name through `resolve` and folds constant subtrees.
@@ -750,7 +756,10 @@ mod tests {
         assert_eq!(eval("sign(b) * abs(b)", &x), -1.3);
         assert_eq!(eval("sign(0)", &x), 0.0);
         assert_eq!(eval("ln(exp(a))", &x), 0.7f64.exp().ln());
-        assert_eq!(eval("sqrt(k) * tan(a) + sin(a)*cos(b)", &x), 3f64.sqrt() * 0.7f64.tan() + 0.7f64.sin() * (-1.3f64).cos());
+        assert_eq!(
+            eval("sqrt(k) * tan(a) + sin(a)*cos(b)", &x),
+            3f64.sqrt() * 0.7f64.tan() + 0.7f64.sin() * (-1.3f64).cos()
+        );
         assert_eq!(eval("1e-3 * 2.5E2 + .5", &x), 1e-3 * 2.5e2 + 0.5);
         assert_eq!(eval("a**2", &x), 0.7 * 0.7);
     }
@@ -764,7 +773,9 @@ mod tests {
         let e = Expr::parse("atan2(a)").unwrap_err();
         assert!(e.message.contains("takes 2 arguments"), "{}", e.message);
         let parsed = Expr::parse("a * bb").unwrap();
-        let e = parsed.compile(|n| (n == "a").then_some(Sym::State(0)), &["a", "b"]).unwrap_err();
+        let e = parsed
+            .compile(|n| (n == "a").then_some(Sym::State(0)), &["a", "b"])
+            .unwrap_err();
         assert_eq!(e.span, (4, 6));
         assert!(e.message.contains("did you mean 'b'"), "{}", e.message);
         let deep = format!("{}a{}", "(".repeat(100), ")".repeat(100));
@@ -777,7 +788,14 @@ mod tests {
     fn parameters_fold_into_constants() {
         let e = Expr::parse("k * k / 2 + a").unwrap();
         let c = e
-            .compile(|n| match n { "a" => Some(Sym::State(0)), "k" => Some(Sym::Const(3.0)), _ => None }, &[])
+            .compile(
+                |n| match n {
+                    "a" => Some(Sym::State(0)),
+                    "k" => Some(Sym::Const(3.0)),
+                    _ => None,
+                },
+                &[],
+            )
             .unwrap();
         // k·k/2 folds to one constant: Const, State, Add (+ the dead folded nodes before).
         assert!(matches!(c.ops.last(), Some(Op::Bin(F2::Add, _, _))));

@@ -62,7 +62,10 @@ impl<'de> Deserialize<'de> for RawParams {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a table of parameter = number")
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut a: A) -> Result<RawParams, A::Error> {
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<RawParams, A::Error> {
                 let mut out = Vec::new();
                 while let Some((k, v)) = a.next_entry::<String, Spanned<f64>>()? {
                     out.push((k, v));
@@ -171,7 +174,14 @@ impl Ctx<'_> {
             .map_err(|e| self.expr_error(field, s.get_ref(), base, exact, &e))
     }
 
-    fn expr_error(&self, field: &str, text: &str, base: usize, exact: bool, e: &ExprError) -> FileError {
+    fn expr_error(
+        &self,
+        field: &str,
+        text: &str,
+        base: usize,
+        exact: bool,
+        e: &ExprError,
+    ) -> FileError {
         let kind = match e.kind {
             ExprErrorKind::Syntax => ErrorKind::Syntax,
             ExprErrorKind::UnknownSymbol => ErrorKind::UnknownSymbol,
@@ -240,7 +250,11 @@ impl SystemFile {
         let ctx = Ctx { path, src };
         let raw: RawFile = toml::from_str(src).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start);
-            ctx.at(offset, ErrorKind::Toml, e.message().trim().replace('\n', " "))
+            ctx.at(
+                offset,
+                ErrorKind::Toml,
+                e.message().trim().replace('\n', " "),
+            )
         })?;
         for (name, section) in [
             ("[[body]]", &raw.body),
@@ -275,7 +289,11 @@ impl SystemFile {
         }
         let states = sys.states.get_ref();
         if states.is_empty() {
-            return Err(ctx.span(&sys.states, ErrorKind::WrongCount, "system.states is empty".into()));
+            return Err(ctx.span(
+                &sys.states,
+                ErrorKind::WrongCount,
+                "system.states is empty".into(),
+            ));
         }
         if states.len() > crate::integrate::MAX_STATES {
             return Err(ctx.span(
@@ -312,7 +330,10 @@ impl SystemFile {
                 return Err(ctx.span(
                     s,
                     ErrorKind::Duplicate,
-                    format!("{field} '{}': the name is already declared as a {first}", s.get_ref()),
+                    format!(
+                        "{field} '{}': the name is already declared as a {first}",
+                        s.get_ref()
+                    ),
                 ));
             }
             seen.push((s.get_ref().clone(), field));
@@ -330,7 +351,10 @@ impl SystemFile {
                 return Err(ctx.span(
                     value,
                     ErrorKind::NonFinite,
-                    format!("params.{name} = {}: must be a finite number", Num(*value.get_ref())),
+                    format!(
+                        "params.{name} = {}: must be a finite number",
+                        Num(*value.get_ref())
+                    ),
                 ));
             }
         }
@@ -342,7 +366,10 @@ impl SystemFile {
                 Err(ctx.span(
                     list,
                     ErrorKind::WrongCount,
-                    format!("{field} has {got} entr{}; expected {want}, one per {of}", if got == 1 { "y" } else { "ies" }),
+                    format!(
+                        "{field} has {got} entr{}; expected {want}, one per {of}",
+                        if got == 1 { "y" } else { "ies" }
+                    ),
                 ))
             }
         };
@@ -372,7 +399,10 @@ impl SystemFile {
                 return Err(ctx.span(
                     v,
                     ErrorKind::NonFinite,
-                    format!("system.default_state {name} = {}: must be a finite number", Num(*v.get_ref())),
+                    format!(
+                        "system.default_state {name} = {}: must be a finite number",
+                        Num(*v.get_ref())
+                    ),
                 ));
             }
         }
@@ -383,14 +413,26 @@ impl SystemFile {
                     return Err(ctx.span(
                         b,
                         ErrorKind::WrongCount,
-                        format!("system.sample has {} entries; expected {}, one [lo, hi] per state", b.get_ref().len(), states.len()),
+                        format!(
+                            "system.sample has {} entries; expected {}, one [lo, hi] per state",
+                            b.get_ref().len(),
+                            states.len()
+                        ),
                     ));
                 }
-                if let Some([lo, hi]) = b.get_ref().iter().find(|[lo, hi]| !(lo.is_finite() && hi.is_finite() && lo < hi)) {
+                if let Some([lo, hi]) = b
+                    .get_ref()
+                    .iter()
+                    .find(|[lo, hi]| !(lo.is_finite() && hi.is_finite() && lo < hi))
+                {
                     return Err(ctx.span(
                         b,
                         ErrorKind::NonFinite,
-                        format!("system.sample [{}, {}]: each box is [lo, hi] with finite lo < hi", Num(*lo), Num(*hi)),
+                        format!(
+                            "system.sample [{}, {}]: each box is [lo, hi] with finite lo < hi",
+                            Num(*lo),
+                            Num(*hi)
+                        ),
                     ));
                 }
                 b.get_ref().iter().map(|&[lo, hi]| (lo, hi)).collect()
@@ -405,7 +447,11 @@ impl SystemFile {
             .zip(&state_names)
             .map(|(s, name)| ctx.expr(&format!("model.f[{name}]"), s))
             .collect::<Result<Vec<_>, _>>()?;
-        let energy = model.energy.as_ref().map(|s| ctx.expr("model.energy", s)).transpose()?;
+        let energy = model
+            .energy
+            .as_ref()
+            .map(|s| ctx.expr("model.energy", s))
+            .transpose()?;
         let energy_scale = model
             .energy_scale
             .as_ref()
@@ -424,13 +470,20 @@ impl SystemFile {
             .transpose()?
             .unwrap_or_default();
         let state_index = |field: &str, s: &Spanned<String>| {
-            state_names.iter().position(|n| n == s.get_ref()).ok_or_else(|| {
-                ctx.span(
-                    s,
-                    ErrorKind::UnknownSymbol,
-                    format!("{field} '{}' is not a state (states: {})", s.get_ref(), state_names.join(", ")),
-                )
-            })
+            state_names
+                .iter()
+                .position(|n| n == s.get_ref())
+                .ok_or_else(|| {
+                    ctx.span(
+                        s,
+                        ErrorKind::UnknownSymbol,
+                        format!(
+                            "{field} '{}' is not a state (states: {})",
+                            s.get_ref(),
+                            state_names.join(", ")
+                        ),
+                    )
+                })
         };
         let lagrangian = match &raw.lagrangian {
             None => None,
@@ -440,11 +493,21 @@ impl SystemFile {
                 let (coords, vels) = match (&lag.coordinates, &lag.velocities) {
                     (Some(c), Some(v)) => {
                         count("lagrangian.velocities", v, c.get_ref().len(), "coordinate")?;
-                        let c = c.get_ref().iter().map(|s| state_index("lagrangian.coordinates", s)).collect::<Result<Vec<_>, _>>()?;
-                        let v = v.get_ref().iter().map(|s| state_index("lagrangian.velocities", s)).collect::<Result<Vec<_>, _>>()?;
+                        let c = c
+                            .get_ref()
+                            .iter()
+                            .map(|s| state_index("lagrangian.coordinates", s))
+                            .collect::<Result<Vec<_>, _>>()?;
+                        let v = v
+                            .get_ref()
+                            .iter()
+                            .map(|s| state_index("lagrangian.velocities", s))
+                            .collect::<Result<Vec<_>, _>>()?;
                         (c, v)
                     }
-                    (None, None) if n % 2 == 0 => ((0..n / 2).collect(), (n / 2..n).collect()),
+                    (None, None) if n.is_multiple_of(2) => {
+                        ((0..n / 2).collect(), (n / 2..n).collect())
+                    }
                     _ => {
                         return Err(ctx.span(
                             &lag.Q,
@@ -482,7 +545,8 @@ impl SystemFile {
         };
         // The static description, leaked once per loaded file.
         let units = |list: &Option<Names>, i: usize| {
-            list.as_ref().map_or("1", |u| leak_str(u.get_ref()[i].get_ref()))
+            list.as_ref()
+                .map_or("1", |u| leak_str(u.get_ref()[i].get_ref()))
         };
         let state_vars: Vec<Var> = state_names
             .iter()
@@ -623,7 +687,10 @@ impl SystemFile {
     /// Compiles every expression for `params`; the first unresolved name is the error.
     fn compile_all(&self, params: &Params) -> Result<FileModel, FileError> {
         FileModel::compile(self, params).map_err(|(field, loc, e)| {
-            let ctx = Ctx { path: &self.path, src: &self.src };
+            let ctx = Ctx {
+                path: &self.path,
+                src: &self.src,
+            };
             ctx.expr_error(&field, &self.text_of(loc), loc.base, loc.exact, &e)
         })
     }
@@ -638,7 +705,10 @@ impl SystemFile {
         let model = self.compile_all(params)?;
         let x0 = &self.default_state;
         let u0 = vec![0.0; self.info.m()];
-        let ctx = Ctx { path: &self.path, src: &self.src };
+        let ctx = Ctx {
+            path: &self.path,
+            src: &self.src,
+        };
         let exprs = self
             .f
             .iter()
@@ -680,11 +750,11 @@ impl SystemFile {
                 });
             }
         }
-        if let Some(lag) = &model.lagrangian {
-            if let Err(e) = lag.field_checked(x0, &u0) {
-                let l = &self.lagrangian.as_ref().expect("compiled from it").l;
-                return Err(ctx.at(l.base, ErrorKind::Singular, format!("lagrangian.L: {e}")));
-            }
+        if let Some(lag) = &model.lagrangian
+            && let Err(e) = lag.field_checked(x0, &u0)
+        {
+            let l = &self.lagrangian.as_ref().expect("compiled from it").l;
+            return Err(ctx.at(l.base, ErrorKind::Singular, format!("lagrangian.L: {e}")));
         }
         Ok(())
     }
@@ -697,14 +767,22 @@ impl SystemFile {
             return Err(ModelError::UnknownVariant {
                 system: self.info.id,
                 name: variant.to_string(),
-                allowed: self.info.variants.iter().map(|v| v.name).collect::<Vec<_>>().join(", "),
+                allowed: self
+                    .info
+                    .variants
+                    .iter()
+                    .map(|v| v.name)
+                    .collect::<Vec<_>>()
+                    .join(", "),
             });
         }
-        let mut model = self.compile_all(params).map_err(|e| ModelError::OutOfDomain {
-            field: "system file".into(),
-            value: f64::NAN,
-            allowed: e.to_string(),
-        })?;
+        let mut model = self
+            .compile_all(params)
+            .map_err(|e| ModelError::OutOfDomain {
+                field: "system file".into(),
+                value: f64::NAN,
+                allowed: e.to_string(),
+            })?;
         if variant == 1 {
             model.use_lagrangian();
         }

@@ -91,7 +91,12 @@ impl FileStep {
                 }
             }
             Method::Rk4 => {
-                let (mut k2, mut k3, mut k4, mut y) = ([0.0; MAX_STATES], [0.0; MAX_STATES], [0.0; MAX_STATES], [0.0; MAX_STATES]);
+                let (mut k2, mut k3, mut k4, mut y) = (
+                    [0.0; MAX_STATES],
+                    [0.0; MAX_STATES],
+                    [0.0; MAX_STATES],
+                    [0.0; MAX_STATES],
+                );
                 f(t, x, &mut k[..n]);
                 for i in 0..n {
                     y[i] = x[i] + k[i] * (0.5 * h);
@@ -180,7 +185,8 @@ impl<const N: usize> Model<N, MAX_INPUTS> for Sized<N> {
     fn f(&self, t: f64, x: &SVector<f64, N>, u: &SVector<f64, MAX_INPUTS>) -> SVector<f64, N> {
         let mut dx = SVector::<f64, N>::zeros();
         let m = self.0.info().m();
-        self.0.eval_f(t, x.as_slice(), &u.as_slice()[..m], dx.as_mut_slice());
+        self.0
+            .eval_f(t, x.as_slice(), &u.as_slice()[..m], dx.as_mut_slice());
         dx
     }
 
@@ -202,7 +208,11 @@ impl<const N: usize> Stepper for PaddedReference<N> {
         let mut padded = [0.0; MAX_INPUTS];
         padded[..u.len()].copy_from_slice(u);
         self.inner.step(&padded).map_err(|e| match e {
-            StepError::NonFinite { t, component, value } => StepError::NonFinite {
+            StepError::NonFinite {
+                t,
+                component,
+                value,
+            } => StepError::NonFinite {
                 t,
                 component: component
                     .strip_prefix("x[")

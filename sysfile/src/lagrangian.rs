@@ -97,7 +97,9 @@ impl LagrangianField {
         let mut b = [0.0; MAX_DOF];
         self.system(0.0, x, u, &mut m, &mut b);
         let n = self.dof();
-        if m[..n].iter().any(|r| r[..n].iter().any(|v| !v.is_finite())) || b[..n].iter().any(|v| !v.is_finite()) {
+        if m[..n].iter().any(|r| r[..n].iter().any(|v| !v.is_finite()))
+            || b[..n].iter().any(|v| !v.is_finite())
+        {
             return Err("the equations of motion are not finite at the initial state".into());
         }
         if !solve(&mut m, &mut b, n) {
@@ -118,7 +120,7 @@ fn solve(m: &mut [[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) ->
         .iter()
         .flat_map(|r| r[..n].iter())
         .fold(0.0f64, |s, v| s.max(v.abs()));
-    if !(scale > 0.0) {
+    if scale.is_nan() || scale <= 0.0 {
         return false;
     }
     for c in 0..n {
@@ -132,8 +134,9 @@ fn solve(m: &mut [[f64; MAX_DOF]; MAX_DOF], b: &mut [f64; MAX_DOF], n: usize) ->
         b.swap(c, p);
         for r in c + 1..n {
             let k = m[r][c] / m[c][c];
-            for j in c..n {
-                m[r][j] -= k * m[c][j];
+            let pivot_row = m[c];
+            for (v, p) in m[r][c..n].iter_mut().zip(&pivot_row[c..n]) {
+                *v -= k * p;
             }
             b[r] -= k * b[c];
         }

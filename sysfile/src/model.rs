@@ -37,7 +37,10 @@ type CompileError<'a> = (String, &'a Located, ExprError);
 
 impl FileModel {
     /// Compiles every expression of `file` with `params` folded in.
-    pub(crate) fn compile<'a>(file: &'a SystemFile, params: &Params) -> Result<FileModel, CompileError<'a>> {
+    pub(crate) fn compile<'a>(
+        file: &'a SystemFile,
+        params: &Params,
+    ) -> Result<FileModel, CompileError<'a>> {
         let info = file.info();
         let known = file.known();
         let resolve = file.resolver(params);
@@ -85,7 +88,13 @@ impl FileModel {
                     .q
                     .iter()
                     .enumerate()
-                    .map(|(i, l)| comp(format!("lagrangian.Q[{}]", info.states[src.coords[i]].name), l, &resolve))
+                    .map(|(i, l)| {
+                        comp(
+                            format!("lagrangian.Q[{}]", info.states[src.coords[i]].name),
+                            l,
+                            &resolve,
+                        )
+                    })
                     .collect::<Result<Vec<_>, _>>()?;
                 Some(Arc::new(LagrangianField {
                     l,

@@ -113,7 +113,9 @@ impl Tape {
         let mut used = vec![false; instrs.len()];
         for ins in &instrs {
             match *ins {
-                Instr::Un(_, a) | Instr::PowI(a, _) | Instr::PowC(a, _) | Instr::SinCos(a) => used[a] = true,
+                Instr::Un(_, a) | Instr::PowI(a, _) | Instr::PowC(a, _) | Instr::SinCos(a) => {
+                    used[a] = true
+                }
                 Instr::Bin(_, a, b) => {
                     used[a] = true;
                     used[b] = true;

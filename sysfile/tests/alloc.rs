@@ -28,7 +28,10 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn f_lagrangian_and_integrators_allocate_nothing() {
     for name in ["pendulum", "cart-pole", "segway"] {
-        let path = format!("{}/../examples/systems/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        let path = format!(
+            "{}/../examples/systems/{name}.toml",
+            env!("CARGO_MANIFEST_DIR")
+        );
         let file = sysfile::SystemFile::load(&path).unwrap();
         for variant in [0, 1] {
             let model = file.build_default(variant).unwrap();
@@ -44,7 +47,10 @@ fn f_lagrangian_and_integrators_allocate_nothing() {
                 stepper.step(&[0.1]).unwrap();
             }
             let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
-            assert_eq!(allocated, 0, "{name} variant {variant}: {allocated} allocations in 10⁴ evaluations");
+            assert_eq!(
+                allocated, 0,
+                "{name} variant {variant}: {allocated} allocations in 10⁴ evaluations"
+            );
             std::hint::black_box(&dx);
         }
     }

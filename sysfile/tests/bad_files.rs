@@ -31,7 +31,10 @@ fn refused(src: &str, kind: ErrorKind, line: usize, column: usize, says: &[&str]
     let e = SystemFile::parse("bad.toml", src).expect_err("must be refused");
     let text = e.to_string();
     assert_eq!((e.kind, e.line, e.column), (kind, line, column), "{text}");
-    assert!(text.starts_with(&format!("bad.toml:{line}:{column}: ")), "{text}");
+    assert!(
+        text.starts_with(&format!("bad.toml:{line}:{column}: ")),
+        "{text}"
+    );
     assert!(!text.contains('\n'), "one line: {text}");
     for s in says {
         assert!(text.contains(s), "'{s}' missing from: {text}");
@@ -47,23 +50,53 @@ fn the_good_file_loads() {
 fn unknown_symbol_is_named_at_its_column() {
     let src = bad("m*g*l*sin(q)", "m*g*L*sin(q)");
     // `f = ["qdot", "(u - m*g*L` : L is at column 24 of line 14.
-    refused(&src, ErrorKind::UnknownSymbol, 14, 24, &["model.f[qdot]", "unknown symbol 'L'", "did you mean 'l'"]);
+    refused(
+        &src,
+        ErrorKind::UnknownSymbol,
+        14,
+        24,
+        &["model.f[qdot]", "unknown symbol 'L'", "did you mean 'l'"],
+    );
     let src = bad("sin(q)", "sine(q)");
-    refused(&src, ErrorKind::UnknownSymbol, 14, 26, &["unknown function 'sine'"]);
+    refused(
+        &src,
+        ErrorKind::UnknownSymbol,
+        14,
+        26,
+        &["unknown function 'sine'"],
+    );
 }
 
 #[test]
 fn wrong_number_of_f_entries() {
     let src = bad(r#"f = ["qdot", "#, r#"f = ["#);
-    refused(&src, ErrorKind::WrongCount, 14, 5, &["model.f has 1 entry; expected 2, one per state"]);
+    refused(
+        &src,
+        ErrorKind::WrongCount,
+        14,
+        5,
+        &["model.f has 1 entry; expected 2, one per state"],
+    );
 }
 
 #[test]
 fn duplicate_names() {
     let src = bad("inputs = [\"u\"]", "inputs = [\"qdot\"]");
-    refused(&src, ErrorKind::Duplicate, 5, 11, &["input 'qdot'", "already declared as a state"]);
+    refused(
+        &src,
+        ErrorKind::Duplicate,
+        5,
+        11,
+        &["input 'qdot'", "already declared as a state"],
+    );
     let src = bad("g = 9.81", "q = 9.81");
-    refused(&src, ErrorKind::Duplicate, 11, 5, &["parameter 'q'", "already declared as a state"]);
+    refused(
+        &src,
+        ErrorKind::Duplicate,
+        11,
+        5,
+        &["parameter 'q'", "already declared as a state"],
+    );
     // Two parameters with one name: TOML itself refuses the duplicate key.
     let src = bad("g = 9.81", "g = 9.81\ng = 1.0");
     refused(&src, ErrorKind::Toml, 12, 1, &["duplicate key"]);
@@ -72,15 +105,33 @@ fn duplicate_names() {
 #[test]
 fn non_finite_f_at_the_initial_state() {
     let src = bad("(u - m*g*l*sin(q))", "(u - m*g*l*ln(q - 0.5))");
-    refused(&src, ErrorKind::NonFinite, 14, 26, &["model.f[qdot]", "'ln(q - 0.5)' = -inf", "q = 0.5"]);
+    refused(
+        &src,
+        ErrorKind::NonFinite,
+        14,
+        26,
+        &["model.f[qdot]", "'ln(q - 0.5)' = -inf", "q = 0.5"],
+    );
     let src = bad("default_state = [0.5, 0.0]", "default_state = [0.5, nan]");
-    refused(&src, ErrorKind::NonFinite, 6, 23, &["default_state qdot = NaN"]);
+    refused(
+        &src,
+        ErrorKind::NonFinite,
+        6,
+        23,
+        &["default_state qdot = NaN"],
+    );
 }
 
 #[test]
 fn division_by_zero_at_the_initial_state() {
     let src = bad("(m*l^2)", "(m*l^2*qdot)");
-    refused(&src, ErrorKind::DivisionByZero, 14, 36, &["division by zero", "'(m*l^2*qdot)' is 0", "qdot = 0"]);
+    refused(
+        &src,
+        ErrorKind::DivisionByZero,
+        14,
+        36,
+        &["division by zero", "'(m*l^2*qdot)' is 0", "qdot = 0"],
+    );
 }
 
 #[test]
@@ -88,10 +139,22 @@ fn expression_too_long_or_too_deep() {
     let first = "\"qdot\", ";
     let long = "q + ".repeat(1100) + "q";
     let src = bad(first, &format!("\"{long}\", "));
-    refused(&src, ErrorKind::TooLong, 14, 7, &["4401 bytes long; the limit is 4000"]);
+    refused(
+        &src,
+        ErrorKind::TooLong,
+        14,
+        7,
+        &["4401 bytes long; the limit is 4000"],
+    );
     let deep = format!("{}q{}", "(".repeat(40), ")".repeat(40));
     let src = bad(first, &format!("\"{deep}\", "));
-    refused(&src, ErrorKind::TooLong, 14, 7 + 21, &["nested deeper than 64"]);
+    refused(
+        &src,
+        ErrorKind::TooLong,
+        14,
+        7 + 21,
+        &["nested deeper than 64"],
+    );
 }
 
 #[test]
@@ -100,9 +163,21 @@ fn syntax_errors_and_bad_names() {
     // The missing ")" is found at the end of the expression.
     refused(&src, ErrorKind::Syntax, 14, 42, &["expected ')'"]);
     let src = bad("states = [\"q\", \"qdot\"]", "states = [\"q\", \"sin\"]");
-    refused(&src, ErrorKind::BadName, 3, 16, &["state 'sin'", "reserved"]);
+    refused(
+        &src,
+        ErrorKind::BadName,
+        3,
+        16,
+        &["state 'sin'", "reserved"],
+    );
     let src = bad("id = \"p\"", "id = \"My Pendulum\"");
-    refused(&src, ErrorKind::BadName, 2, 6, &["system.id = \"My Pendulum\"", "kebab-case"]);
+    refused(
+        &src,
+        ErrorKind::BadName,
+        2,
+        6,
+        &["system.id = \"My Pendulum\"", "kebab-case"],
+    );
     let src = bad("[params]", "[parameters]");
     refused(&src, ErrorKind::Toml, 8, 2, &["unknown field `parameters`"]);
 }
@@ -110,23 +185,55 @@ fn syntax_errors_and_bad_names() {
 #[test]
 fn list_lengths_are_checked() {
     let src = bad("units = [\"rad\", \"rad/s\"]", "units = [\"rad\"]");
-    refused(&src, ErrorKind::WrongCount, 4, 9, &["system.units has 1 entry; expected 2"]);
+    refused(
+        &src,
+        ErrorKind::WrongCount,
+        4,
+        9,
+        &["system.units has 1 entry; expected 2"],
+    );
     let src = bad("default_state = [0.5, 0.0]", "default_state = [0.5]");
-    refused(&src, ErrorKind::WrongCount, 6, 17, &["default_state has 1 entries; expected 2 (q, qdot)"]);
-    let src = format!("{GOOD}\n[lagrangian]\nL = \"0.5*m*l^2*qdot^2 + m*g*l*cos(q)\"\nQ = [\"u\", \"0\"]\n");
-    refused(&src, ErrorKind::WrongCount, 18, 5, &["lagrangian.Q has 2 entries; expected 1, one per coordinate"]);
+    refused(
+        &src,
+        ErrorKind::WrongCount,
+        6,
+        17,
+        &["default_state has 1 entries; expected 2 (q, qdot)"],
+    );
+    let src = format!(
+        "{GOOD}\n[lagrangian]\nL = \"0.5*m*l^2*qdot^2 + m*g*l*cos(q)\"\nQ = [\"u\", \"0\"]\n"
+    );
+    refused(
+        &src,
+        ErrorKind::WrongCount,
+        18,
+        5,
+        &["lagrangian.Q has 2 entries; expected 1, one per coordinate"],
+    );
 }
 
 #[test]
 fn a_lagrangian_without_kinetic_energy_is_singular() {
     let src = format!("{GOOD}\n[lagrangian]\nL = \"m*g*l*cos(q)\"\nQ = [\"u\"]\n");
-    refused(&src, ErrorKind::Singular, 17, 6, &["mass matrix", "singular"]);
+    refused(
+        &src,
+        ErrorKind::Singular,
+        17,
+        6,
+        &["mass matrix", "singular"],
+    );
 }
 
 #[test]
 fn the_mechanism_sections_are_refused_until_the_builder_exists() {
     let src = format!("{GOOD}\n[[body]]\nname = \"bob\"\nmass = 1.0\n");
-    refused(&src, ErrorKind::Unsupported, 16, 1, &["[[body]]", "not in this version"]);
+    refused(
+        &src,
+        ErrorKind::Unsupported,
+        16,
+        1,
+        &["[[body]]", "not in this version"],
+    );
 }
 
 proptest! {

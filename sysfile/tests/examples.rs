@@ -6,20 +6,34 @@ use analytic::{DynModel, Method, Params, Tolerance, registry};
 use sysfile::{SystemFile, compare_fields};
 
 fn example(name: &str) -> SystemFile {
-    let path = format!("{}/../examples/systems/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../examples/systems/{name}.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     SystemFile::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// The built-in model `id` (variant `variant`) at the file's parameter values.
 fn builtin(file: &SystemFile, id: &str, variant: &str) -> Box<dyn DynModel> {
     let spec = registry::find(id).unwrap();
-    let values: Vec<(String, f64)> = file.info().params.iter().map(|p| (p.name.to_string(), p.default)).collect();
+    let values: Vec<(String, f64)> = file
+        .info()
+        .params
+        .iter()
+        .map(|p| (p.name.to_string(), p.default))
+        .collect();
     let params = Params::resolve(spec.info, &values).unwrap();
     // The file names every parameter of the built-in one, with its default.
     for p in spec.info.params {
-        assert_eq!(params.get(p.name), p.default, "{id}: parameter {} differs from the built-in default", p.name);
+        assert_eq!(
+            params.get(p.name),
+            p.default,
+            "{id}: parameter {} differs from the built-in default",
+            p.name
+        );
     }
-    spec.build(&params, spec.info.variant(variant).unwrap()).unwrap()
+    spec.build(&params, spec.info.variant(variant).unwrap())
+        .unwrap()
 }
 
 /// Tolerance of the field comparisons: the 1e-10. Measured worst `|a − b|/(1 + |b|)`
@@ -34,8 +48,15 @@ fn check_fields(name: &str, id: &str) {
     for variant in [0, 1] {
         let model = file.build_default(variant).unwrap();
         let r = compare_fields(&model, book.as_ref(), &bounds, SAMPLES, 14, FIELD_TOL)
-            .unwrap_or_else(|e| panic!("{name} variant {}: {e}", file.info().variants[variant].name));
-        println!("{name} {} vs built-in {id}: worst {:e} over {} samples", file.info().variants[variant].name, r.worst, r.samples);
+            .unwrap_or_else(|e| {
+                panic!("{name} variant {}: {e}", file.info().variants[variant].name)
+            });
+        println!(
+            "{name} {} vs built-in {id}: worst {:e} over {} samples",
+            file.info().variants[variant].name,
+            r.worst,
+            r.samples
+        );
     }
 }
 
@@ -60,7 +81,15 @@ fn segway_file_and_its_lagrangian_reproduce_the_corrected_book_form() {
     let file = example("segway");
     let lag = file.build_default(1).unwrap();
     let ne = builtin(&file, "segway", "newton-euler");
-    compare_fields(&lag, ne.as_ref(), &ne.sampling_box(), SAMPLES, 15, FIELD_TOL).unwrap();
+    compare_fields(
+        &lag,
+        ne.as_ref(),
+        &ne.sampling_box(),
+        SAMPLES,
+        15,
+        FIELD_TOL,
+    )
+    .unwrap();
 }
 
 #[test]
@@ -70,7 +99,15 @@ fn segway_lagrangian_refutes_the_x_notation_as_printed() {
     let file = example("segway");
     let lag = file.build_default(1).unwrap();
     let printed = builtin(&file, "segway", "as-printed-x");
-    let e = compare_fields(&lag, printed.as_ref(), &printed.sampling_box(), SAMPLES, 14, FIELD_TOL).unwrap_err();
+    let e = compare_fields(
+        &lag,
+        printed.as_ref(),
+        &printed.sampling_box(),
+        SAMPLES,
+        14,
+        FIELD_TOL,
+    )
+    .unwrap_err();
     assert_eq!(e.component, "alphadot");
     println!("segway as printed in x1..x4: {e}");
 }
@@ -84,14 +121,14 @@ fn check_trajectories(name: &str, id: &str, dt: f64, ticks: usize) {
     let x0 = file.default_state().to_vec();
     let n = x0.len();
     let u = vec![0.1; model.info().m()];
-    let mut a = vec![
+    let mut a = [
         model.integrator(Method::ExplicitEuler, dt, 1),
         model.integrator(Method::SemiImplicitEuler, dt, 4),
         model.integrator(Method::StormerVerlet, dt, 1),
         model.integrator(Method::Rk4, dt, 2),
         model.reference(dt, Tolerance::TIGHT),
     ];
-    let mut b = vec![
+    let mut b = [
         book.integrator(Method::ExplicitEuler, dt, 1),
         book.integrator(Method::SemiImplicitEuler, dt, 4),
         book.integrator(Method::StormerVerlet, dt, 1),
@@ -146,7 +183,14 @@ fn f_vs_lagrangian(name: &str) -> Result<f64, sysfile::FieldMismatch> {
 
 #[test]
 fn systems_not_in_the_book_agree_with_their_lagrangians() {
-    for name in ["double-pendulum", "acrobot", "elastic-pendulum", "pendulum", "cart-pole", "segway"] {
+    for name in [
+        "double-pendulum",
+        "acrobot",
+        "elastic-pendulum",
+        "pendulum",
+        "cart-pole",
+        "segway",
+    ] {
         let worst = f_vs_lagrangian(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         println!("{name}: f vs its Lagrangian, worst {worst:e} over {SAMPLES} samples");
     }
