@@ -6,35 +6,40 @@ use std::fmt;
 use analytic::sample::{SplitMix64, draw};
 use analytic::{DynModel, Num, SamplingBox};
 
-/// Where two fields differ beyond the tolerance, in words a student reads.
+/// Where two fields differ beyond the tolerance, in words a student reads: the component
+/// whose difference is largest, and the sampled state where it is largest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldMismatch {
-    /// The state component of `ẋ` that differs.
+    /// The state component of `ẋ` that differs most.
     pub component: &'static str,
-    /// Its unit over seconds.
+    /// Its unit (the rate is in this unit per second).
     pub unit: &'static str,
-    /// The sampled state and input, named.
+    /// The sampled state and input where it differs most, named.
     pub at: String,
-    /// The first field's value (the one under test).
+    /// The first field's value there (the one under test).
     pub a: f64,
-    /// The second field's value.
+    /// The second field's value there.
     pub b: f64,
-    /// Sample number (of `samples`).
-    pub sample: usize,
+    /// Samples (of `samples`) where some component differs beyond the tolerance.
+    pub failing: usize,
+    /// Samples compared.
+    pub samples: usize,
 }
 
 impl fmt::Display for FieldMismatch {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "f[{}]: your f gives {} and the other formulation {} ({}/s; difference {}) at {} (sample {})",
+            "{}: your f differs from the other formulation at {} of {} sampled states; largest \
+             near {}: your f gives {}, the other {} ({}/s, difference {})",
             self.component,
+            self.failing,
+            self.samples,
+            self.at,
             Num(self.a),
             Num(self.b),
             self.unit,
             Num(self.a - self.b),
-            self.at,
-            self.sample
         )
     }
 }
@@ -50,7 +55,7 @@ pub struct FieldAgreement {
 
 /// Compares `a` and `b` (same states and inputs) at `samples` states and inputs drawn from
 /// `bounds` with `seed`: every component must satisfy `|a − b| ≤ tol·(1 + |b|)`.
-/// The error names the first component and state where they differ.
+/// The error names the component and the state where they differ most.
 pub fn compare_fields(
     a: &dyn DynModel,
     b: &dyn DynModel,
@@ -64,34 +69,50 @@ pub fn compare_fields(
     let mut rng = SplitMix64::new(seed);
     let (mut fa, mut fb) = (vec![0.0; n], vec![0.0; n]);
     let mut worst = 0.0f64;
-    for sample in 0..samples {
+    let mut failing = 0;
+    // (relative difference, component, state, input, a, b) where it is largest.
+    let mut largest: Option<(f64, usize, Vec<f64>, Vec<f64>, f64, f64)> = None;
+    for _ in 0..samples {
         let Some((x, u)) = draw(a, bounds, &mut rng) else {
             continue;
         };
         a.f(0.0, &x, &u, &mut fa);
         b.f(0.0, &x, &u, &mut fb);
+        let mut failed = false;
         for i in 0..n {
             let d = (fa[i] - fb[i]).abs() / (1.0 + fb[i].abs());
-            if d.is_nan() || d > tol {
-                let at = info
-                    .states
-                    .iter()
-                    .zip(&x)
-                    .chain(info.inputs.iter().zip(&u))
-                    .map(|(v, x)| format!("{} = {}", v.name, Num(*x)))
-                    .collect::<Vec<_>>()
-                    .join(", ");
-                return Err(FieldMismatch {
-                    component: info.states[i].name,
-                    unit: info.states[i].unit,
-                    at,
-                    a: fa[i],
-                    b: fb[i],
-                    sample,
-                });
+            // NaN on one side only is a difference; NaN on both is not an agreement either.
+            let d = if d.is_nan() { f64::INFINITY } else { d };
+            if d > tol {
+                failed = true;
+            }
+            if largest.as_ref().is_none_or(|l| d > l.0) {
+                largest = Some((d, i, x.clone(), u.clone(), fa[i], fb[i]));
             }
             worst = worst.max(d);
         }
+        failing += usize::from(failed);
     }
-    Ok(FieldAgreement { samples, worst })
+    match largest {
+        Some((_, i, x, u, va, vb)) if failing > 0 => {
+            let at = info
+                .states
+                .iter()
+                .zip(&x)
+                .chain(info.inputs.iter().zip(&u))
+                .map(|(v, x)| format!("{} = {}", v.name, Num(*x)))
+                .collect::<Vec<_>>()
+                .join(", ");
+            Err(FieldMismatch {
+                component: info.states[i].name,
+                unit: info.states[i].unit,
+                at,
+                a: va,
+                b: vb,
+                failing,
+                samples,
+            })
+        }
+        _ => Ok(FieldAgreement { samples, worst }),
+    }
 }

@@ -201,8 +201,9 @@ fn the_teaching_files_disagree_and_name_the_component() {
     let e = f_vs_lagrangian("double-pendulum-wrong").unwrap_err();
     assert_eq!(e.component, "q2dot", "{e}");
     println!("double-pendulum-wrong: {e}");
+    assert_eq!(e.failing, SAMPLES, "the slip shows at every state: {e}");
     let e = f_vs_lagrangian("acrobot-wrong").unwrap_err();
-    // q1'' is computed from q2'', so the slip shows in both; the first one in state order.
+    // q1'' is computed from q2'', so the slip shows in both; named: the larger.
     assert!(["q1dot", "q2dot"].contains(&e.component), "{e}");
     println!("acrobot-wrong: {e}");
 }
