@@ -53,6 +53,16 @@ pub struct FieldAgreement {
     pub worst: f64,
 }
 
+/// Where the relative difference `d` is largest: component `i` at state `x`, input `u`.
+struct Largest {
+    d: f64,
+    i: usize,
+    x: Vec<f64>,
+    u: Vec<f64>,
+    a: f64,
+    b: f64,
+}
+
 /// Compares `a` and `b` (same states and inputs) at `samples` states and inputs drawn from
 /// `bounds` with `seed`: every component must satisfy `|a − b| ≤ tol·(1 + |b|)`.
 /// The error names the component and the state where they differ most.
@@ -70,8 +80,7 @@ pub fn compare_fields(
     let (mut fa, mut fb) = (vec![0.0; n], vec![0.0; n]);
     let mut worst = 0.0f64;
     let mut failing = 0;
-    // (relative difference, component, state, input, a, b) where it is largest.
-    let mut largest: Option<(f64, usize, Vec<f64>, Vec<f64>, f64, f64)> = None;
+    let mut largest: Option<Largest> = None;
     for _ in 0..samples {
         let Some((x, u)) = draw(a, bounds, &mut rng) else {
             continue;
@@ -86,15 +95,29 @@ pub fn compare_fields(
             if d > tol {
                 failed = true;
             }
-            if largest.as_ref().is_none_or(|l| d > l.0) {
-                largest = Some((d, i, x.clone(), u.clone(), fa[i], fb[i]));
+            if largest.as_ref().is_none_or(|l| d > l.d) {
+                largest = Some(Largest {
+                    d,
+                    i,
+                    x: x.clone(),
+                    u: u.clone(),
+                    a: fa[i],
+                    b: fb[i],
+                });
             }
             worst = worst.max(d);
         }
         failing += usize::from(failed);
     }
     match largest {
-        Some((_, i, x, u, va, vb)) if failing > 0 => {
+        Some(Largest {
+            i,
+            x,
+            u,
+            a: va,
+            b: vb,
+            ..
+        }) if failing > 0 => {
             let at = info
                 .states
                 .iter()
