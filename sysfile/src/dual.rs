@@ -194,3 +194,84 @@ impl Scalar for HyperDual {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::{Expr, Sym};
+
+    /// `∂f/∂a`, `∂f/∂b` and `∂²f/∂a∂b` of `src` at `(a, b)` by hyper-dual evaluation.
+    fn derivatives(src: &str, a: f64, b: f64) -> (f64, f64, f64) {
+        let c = Expr::parse(src)
+            .unwrap()
+            .compile(
+                |n| match n {
+                    "a" => Some(Sym::State(0)),
+                    "b" => Some(Sym::State(1)),
+                    _ => None,
+                },
+                &[],
+            )
+            .unwrap();
+        let x = [HyperDual::new(a, 1.0, 0.0), HyperDual::new(b, 0.0, 1.0)];
+        let v = c.eval(&x, &[], HyperDual::constant(0.0));
+        (v.e1, v.e2, v.e12)
+    }
+
+    #[test]
+    fn every_function_differentiates_exactly() {
+        let (a, b) = (0.7f64, 1.3f64);
+        // (expression, ∂/∂a, ∂/∂b, ∂²/∂a∂b), written by hand.
+        let cases: [(&str, f64, f64, f64); 9] = [
+            (
+                "sin(a*b)",
+                b * (a * b).cos(),
+                a * (a * b).cos(),
+                (a * b).cos() - a * b * (a * b).sin(),
+            ),
+            ("cos(a)*b", -a.sin() * b, a.cos(), -a.sin()),
+            (
+                "tan(a)*b^2",
+                b * b / (a.cos() * a.cos()),
+                2.0 * b * a.tan(),
+                2.0 * b / (a.cos() * a.cos()),
+            ),
+            (
+                "exp(a*b)",
+                b * (a * b).exp(),
+                a * (a * b).exp(),
+                (1.0 + a * b) * (a * b).exp(),
+            ),
+            ("ln(a*b)", 1.0 / a, 1.0 / b, 0.0),
+            (
+                "sqrt(a*b)",
+                0.5 * (b / a).sqrt(),
+                0.5 * (a / b).sqrt(),
+                0.25 / (a * b).sqrt(),
+            ),
+            (
+                "atan2(b, a)",
+                -b / (a * a + b * b),
+                a / (a * a + b * b),
+                (b * b - a * a) / (a * a + b * b).powi(2),
+            ),
+            (
+                "pow(a, b)",
+                b * a.powf(b - 1.0),
+                a.powf(b) * a.ln(),
+                a.powf(b - 1.0) * (1.0 + b * a.ln()),
+            ),
+            ("a/b", 1.0 / b, -a / (b * b), -1.0 / (b * b)),
+        ];
+        for (src, da, db, dab) in cases {
+            let (ea, eb, eab) = derivatives(src, a, b);
+            for (got, want, what) in [(ea, da, "∂/∂a"), (eb, db, "∂/∂b"), (eab, dab, "∂²/∂a∂b")]
+            {
+                assert!(
+                    (got - want).abs() <= 1e-14 * (1.0 + want.abs()),
+                    "{src} {what}: {got} vs {want}"
+                );
+            }
+        }
+    }
+}
