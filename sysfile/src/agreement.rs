@@ -139,3 +139,28 @@ pub fn compare_fields(
         _ => Ok(FieldAgreement { samples, worst }),
     }
 }
+
+/// Samples and tolerance of [`crate::SystemFile::check_lagrangian`]: the 1000 states and
+/// 1e-10 (the examples' `f` and Lagrangians agree to 1e-14, rounding; a slip is 1e-1 or more).
+pub const LAGRANGIAN_SAMPLES: usize = 1000;
+/// See [`LAGRANGIAN_SAMPLES`].
+pub const LAGRANGIAN_TOL: f64 = 1e-10;
+
+impl crate::SystemFile {
+    /// The file's `f` against its own `[lagrangian]` at [`LAGRANGIAN_SAMPLES`] states of its
+    /// sampling box (seeded by `seed`), to [`LAGRANGIAN_TOL`]; `None` without a Lagrangian.
+    /// This is the third opinion `xval check` prints.
+    pub fn check_lagrangian(&self, seed: u64) -> Option<Result<FieldAgreement, FieldMismatch>> {
+        self.lagrangian.as_ref()?;
+        let f = self.build_default(0).ok()?;
+        let lag = self.build_default(1).ok()?;
+        Some(compare_fields(
+            &f,
+            &lag,
+            &f.sampling_box(),
+            LAGRANGIAN_SAMPLES,
+            seed,
+            LAGRANGIAN_TOL,
+        ))
+    }
+}

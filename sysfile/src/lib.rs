@@ -47,7 +47,7 @@ pub mod lagrangian;
 pub mod model;
 pub mod tape;
 
-pub use agreement::{FieldMismatch, compare_fields};
+pub use agreement::{FieldAgreement, FieldMismatch, compare_fields};
 pub use error::{ErrorKind, FileError};
 pub use file::SystemFile;
 pub use model::FileModel;

@@ -176,9 +176,9 @@ fn tape_lengths_for_the_record() {
 /// The file's `f` against its own Lagrangian: `Ok(worst)` or the mismatch.
 fn f_vs_lagrangian(name: &str) -> Result<f64, sysfile::FieldMismatch> {
     let file = example(name);
-    let f = file.build_default(0).unwrap();
-    let lag = file.build_default(1).unwrap();
-    compare_fields(&f, &lag, &f.sampling_box(), SAMPLES, 16, FIELD_TOL).map(|r| r.worst)
+    file.check_lagrangian(16)
+        .expect("the file has a Lagrangian")
+        .map(|r| r.worst)
 }
 
 #[test]
