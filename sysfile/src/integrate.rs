@@ -153,9 +153,9 @@ impl Stepper for FileStep {
 /// A file model seen as a typed model of `N` states and [`MAX_INPUTS`] inputs, for
 /// [`analytic::Reference`].
 #[derive(Clone)]
-struct Sized<const N: usize>(FileModel);
+struct Typed<const N: usize>(FileModel);
 
-impl<const N: usize> Model<N, MAX_INPUTS> for Sized<N> {
+impl<const N: usize> Model<N, MAX_INPUTS> for Typed<N> {
     // Names are the file's, known only at run time: the wrapper below puts them back in errors.
     const INFO: ModelInfo = ModelInfo {
         id: "system-file",
@@ -195,7 +195,7 @@ impl<const N: usize> Model<N, MAX_INPUTS> for Sized<N> {
 
 /// [`analytic::Reference`] of a file model: inputs padded, state names put back into errors.
 struct PaddedReference<const N: usize> {
-    inner: Reference<Sized<N>, N, MAX_INPUTS>,
+    inner: Reference<Typed<N>, N, MAX_INPUTS>,
     info: &'static ModelInfo,
 }
 
@@ -245,7 +245,7 @@ pub(crate) fn padded_reference(model: FileModel, dt: f64, tol: Tolerance) -> Box
     macro_rules! dispatch {
         ($($n:literal)*) => {
             match info.n() {
-                $($n => Box::new(PaddedReference::<$n> { inner: Reference::new(Sized::<$n>(model), dt, tol), info }),)*
+                $($n => Box::new(PaddedReference::<$n> { inner: Reference::new(Typed::<$n>(model), dt, tol), info }),)*
                 n => unreachable!("a system file has 1 to {MAX_STATES} states (checked on load), not {n}"),
             }
         };
