@@ -178,39 +178,3 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for Lockstep<
         self.dt
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use nalgebra::Vector2;
-
-    use super::*;
-    use crate::params::Params;
-    use crate::systems::dc_motor::DcMotor;
-
-    #[test]
-    fn exchange_holds_the_start_force_and_advances_the_rest_along_the_engines_path() {
-        let motor = DcMotor::from_params(&Params::defaults(&DcMotor::INFO));
-        let (x, u, dt) = (Vector2::new(12.0, 80.0), Vector2::new(100.0, 5.0), 0.01);
-        let mut seen = None;
-        let end = exchange(&motor, &x, &u, dt, |force| {
-            seen = Some(force);
-            (0.0, 81.5)
-        });
-        assert_eq!(seen, Some(motor.held_force(&x, &u)));
-        assert_eq!(end[1], 81.5);
-        assert_eq!(end[0], motor.current_after(12.0, 80.0, 81.5, 100.0, dt));
-    }
-
-    #[test]
-    fn lockstep_with_one_substep_is_semi_implicit_euler_on_the_mechanics() {
-        // ω ← ω + dt·F/J with F from the start of the step.
-        let motor = DcMotor::from_params(&Params::defaults(&DcMotor::INFO));
-        let mut l = Lockstep::new(motor, 0.01, 1);
-        l.reset(0.0, &[12.0, 80.0]).unwrap();
-        l.step(&[100.0, 5.0]).unwrap();
-        let mut x = [0.0; 2];
-        l.state(&mut x);
-        let force = motor.torque(12.0, 80.0, 5.0);
-        assert_eq!(x[1], 80.0 + 0.01 * force / motor.j);
-    }
-}

@@ -341,7 +341,9 @@ impl CoSimulated<2, 1> for DcMotorFan {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cosim::{Lockstep, exchange};
     use crate::integrate::rk4_scalar;
+    use crate::stepper::Stepper;
     use approx::assert_relative_eq;
 
     /// `f` of the motor with `T_r` given.
@@ -417,5 +419,34 @@ mod tests {
             m.f(0.0, &x, &u)[1],
             max_relative = 1e-14
         );
+    }
+
+    // The co-simulation of the motor (`crate::cosim`), tested here so that `cosim` does not
+    // import a system.
+    #[test]
+    fn exchange_holds_the_start_force_and_advances_the_rest_along_the_engines_path() {
+        let motor = DcMotor::from_params(&Params::defaults(&DcMotor::INFO));
+        let (x, u, dt) = (Vector2::new(12.0, 80.0), Vector2::new(100.0, 5.0), 0.01);
+        let mut seen = None;
+        let end = exchange(&motor, &x, &u, dt, |force| {
+            seen = Some(force);
+            (0.0, 81.5)
+        });
+        assert_eq!(seen, Some(motor.held_force(&x, &u)));
+        assert_eq!(end[1], 81.5);
+        assert_eq!(end[0], motor.current_after(12.0, 80.0, 81.5, 100.0, dt));
+    }
+
+    #[test]
+    fn lockstep_with_one_substep_is_semi_implicit_euler_on_the_mechanics() {
+        // ω ← ω + dt·F/J with F from the start of the step.
+        let motor = DcMotor::from_params(&Params::defaults(&DcMotor::INFO));
+        let mut l = Lockstep::new(motor, 0.01, 1);
+        l.reset(0.0, &[12.0, 80.0]).unwrap();
+        l.step(&[100.0, 5.0]).unwrap();
+        let mut x = [0.0; 2];
+        l.state(&mut x);
+        let force = motor.torque(12.0, 80.0, 5.0);
+        assert_eq!(x[1], 80.0 + 0.01 * force / motor.j);
     }
 }
