@@ -4,9 +4,19 @@
 //!
 //! `cargo bench -p sysfile --bench file_f`
 
-use analytic::{DynModel, Method, Params, registry};
+use analytic::{DynModel, Method, Params};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+
+/// The built-in model of `id` (the three the example files reproduce).
+fn spec(id: &str) -> &'static analytic::ModelSpec {
+    match id {
+        "pendulum" => &analytic::systems::pendulum::SPEC,
+        "cart-pole" => &analytic::systems::cart_pole::SPEC,
+        "segway" => &analytic::systems::segway::SPEC,
+        other => panic!("no built-in model '{other}' in these tests"),
+    }
+}
 
 fn models(name: &str, id: &str) -> (Box<dyn DynModel>, Box<dyn DynModel>, Vec<f64>) {
     let path = format!(
@@ -14,7 +24,7 @@ fn models(name: &str, id: &str) -> (Box<dyn DynModel>, Box<dyn DynModel>, Vec<f6
         env!("CARGO_MANIFEST_DIR")
     );
     let file = sysfile::SystemFile::load(&path).unwrap();
-    let spec = registry::find(id).unwrap();
+    let spec = spec(id);
     let values: Vec<(String, f64)> = file
         .info()
         .params

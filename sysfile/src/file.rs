@@ -3,7 +3,7 @@
 
 use std::ops::Range;
 
-use analytic::model::{Domain, Kind, ModelInfo, ParamSpec, Var, VariantSpec};
+use analytic::info::{Domain, Kind, ModelInfo, ParamSpec, Var, VariantSpec};
 use analytic::{ModelError, Num, Params};
 use serde::Deserialize;
 use toml::Spanned;

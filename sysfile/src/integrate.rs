@@ -8,8 +8,9 @@
 //! of `n` states is dispatched to the typed reference of `n` states, with the inputs padded to
 //! [`MAX_INPUTS`] (extra inputs are zero and never read).
 
+use analytic::Model;
 use analytic::error::StepError;
-use analytic::model::{Kind, Model, ModelInfo};
+use analytic::info::{Kind, ModelInfo};
 use analytic::stepper::check_finite;
 use analytic::{DynModel, Method, ModelError, Params, Reference, Stepper, Tolerance};
 use nalgebra::SVector;

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use analytic::model::{ModelInfo, SamplingBox};
+use analytic::info::{ModelInfo, SamplingBox};
 use analytic::{DynModel, Method, ModelError, Params, Stepper, Tolerance};
 
 use crate::expr::{Compiled, ExprError, Sym};

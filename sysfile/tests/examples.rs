@@ -2,8 +2,18 @@
 //! Lagrangian reproduce the book's `f` (issue 14, §3), and the file's integrators and reference
 //! reproduce the built-in ones.
 
-use analytic::{DynModel, Method, Params, Tolerance, registry};
+use analytic::{DynModel, Method, Params, Tolerance};
 use sysfile::{SystemFile, compare_fields};
+
+/// The built-in model of `id` (the three the example files reproduce).
+fn spec(id: &str) -> &'static analytic::ModelSpec {
+    match id {
+        "pendulum" => &analytic::systems::pendulum::SPEC,
+        "cart-pole" => &analytic::systems::cart_pole::SPEC,
+        "segway" => &analytic::systems::segway::SPEC,
+        other => panic!("no built-in model '{other}' in these tests"),
+    }
+}
 
 fn example(name: &str) -> SystemFile {
     let path = format!(
@@ -15,7 +25,7 @@ fn example(name: &str) -> SystemFile {
 
 /// The built-in model `id` (variant `variant`) at the file's parameter values.
 fn builtin(file: &SystemFile, id: &str, variant: &str) -> Box<dyn DynModel> {
-    let spec = registry::find(id).unwrap();
+    let spec = spec(id);
     let values: Vec<(String, f64)> = file
         .info()
         .params
@@ -61,7 +71,7 @@ fn check_fields(name: &str, id: &str) {
 }
 
 fn file_default_variant(id: &str) -> &'static str {
-    registry::find(id).unwrap().info.variants[0].name
+    spec(id).info.variants[0].name
 }
 
 #[test]
