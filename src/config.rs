@@ -14,8 +14,8 @@ use rapier_scenes::{Flavour, Joints};
 
 use crate::failure::Usage;
 use crate::flags::{
-    BenchArgs, EvalArgs, GridArgs, LocalArgs, ModelArgs, ReportArgs, RunArgs, ScenarioArgs,
-    ShardArgs, SweepArgs,
+    BenchArgs, CheckArgs, EvalArgs, GridArgs, LocalArgs, ModelArgs, ReportArgs, RunArgs,
+    ScenarioArgs, ShardArgs, SweepArgs,
 };
 
 /// Parses `1.0,0.5,-2` for flag `flag`.
@@ -380,6 +380,15 @@ pub fn bench_plan(args: &BenchArgs) -> Result<(Vec<Scenario>, BenchSpec), Usage>
         repeat: args.repeat as usize,
     };
     Ok((compare::report::plan(scenarios)?, spec))
+}
+
+/// The system file of `xval check`, loaded and checked (errors give `file:line:column`), and
+/// its parameters with the `--param` overrides.
+pub fn system_file(args: &CheckArgs) -> Result<(sysfile::SystemFile, Params), Usage> {
+    let path = args.file.to_string_lossy();
+    let file = sysfile::SystemFile::load(&path).map_err(|e| Usage(e.to_string()))?;
+    let params = Params::resolve(file.info(), &parse_params(&args.params)?)?;
+    Ok((file, params))
 }
 
 /// Parses a list of steps `0.01,1/120,5e-3` for flag `flag`: each a positive, finite number.

@@ -106,6 +106,9 @@ pub enum Command {
     Bench(BenchArgs),
     /// Merge the shard files of a sharded sweep or front (`--shard I/N`) into its report.
     Merge(MergeArgs),
+    /// Check a derivation of your own: a system file's f against its Lagrangian (and, once
+    /// mechanisms are supported, an engine). Exit 0 agree, 1 disagree or inconclusive.
+    Check(CheckArgs),
 }
 
 /// What selects a model and its parameters.
@@ -380,6 +383,19 @@ pub struct BaselineArgs {
     #[arg(long, visible_alias = "baselines", value_name = "DIR")]
     pub dir: Option<PathBuf>,
     /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// The system file (TOML: `[system]`, `[params]`, `[model]`, `[lagrangian]`; see
+    /// examples/systems/).
+    pub file: PathBuf,
+    /// Parameter override NAME=VALUE (the file's `[params]` names). Repeatable.
+    #[arg(long = "param", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub params: Vec<String>,
+    /// One JSON object on stdout instead of the text.
     #[arg(long)]
     pub json: bool,
 }

@@ -27,8 +27,8 @@ use serde_json::json;
 
 use crate::failure::{Failure, Usage};
 use crate::flags::{
-    BaselineArgs, BenchArgs, Command, EvalArgs, FrontArgs, LocalArgs, MergeArgs, OutputArgs,
-    ReportArgs, RunArgs, SweepArgs, TuneArgs,
+    BaselineArgs, BenchArgs, CheckArgs, Command, EvalArgs, FrontArgs, LocalArgs, MergeArgs,
+    OutputArgs, ReportArgs, RunArgs, SweepArgs, TuneArgs,
 };
 
 fn main() -> ExitCode {
@@ -49,6 +49,7 @@ fn main() -> ExitCode {
             Command::Baseline(args) => baseline(&args),
             Command::Bench(args) => bench(&args),
             Command::Merge(args) => merge(&args),
+            Command::Check(args) => check(&args),
         });
     match outcome {
         Ok(code) => code,
@@ -321,4 +322,19 @@ fn bench(args: &BenchArgs) -> Result<ExitCode, Failure> {
         say(&result.table());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Exit 0 when the file's `f` agrees with every opinion formed, 1 when one disagrees or none
+/// could be formed.
+fn check(args: &CheckArgs) -> Result<ExitCode, Failure> {
+    let (file, params) = config::system_file(args)?;
+    let report = compare::check::check(&file, &params)?;
+    if args.json {
+        print_json(&report);
+    } else {
+        say(&report.text());
+    }
+    Ok(check_code(
+        report.verdict != compare::agreement::Verdict::Agree,
+    ))
 }

@@ -78,7 +78,7 @@ impl EvalReport {
 
 /// The unit of a time derivative, in the spelling of the models' units (`m` → `m/s`, `m/s` →
 /// `m/s^2`, `1` → `1/s`).
-fn per_second(unit: &str) -> String {
+pub(crate) fn per_second(unit: &str) -> String {
     if unit == "1" {
         return "1/s".to_string();
     }

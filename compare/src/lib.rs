@@ -24,6 +24,7 @@ pub mod agreement;
 pub mod audit;
 pub mod baseline;
 pub mod bench;
+pub mod check;
 pub mod cpu;
 pub mod error;
 pub mod eval;

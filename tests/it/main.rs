@@ -9,6 +9,7 @@ mod beyond_rigid;
 mod blow_ups;
 mod browser;
 mod cart_pole;
+mod check;
 mod cli;
 mod convergence;
 mod cosim;
