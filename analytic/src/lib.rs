@@ -21,6 +21,7 @@
 
 pub mod checks;
 pub mod cosim;
+pub mod engine;
 pub mod error;
 pub mod evaluate;
 pub mod formulations;
@@ -36,6 +37,7 @@ pub mod signal;
 pub mod stepper;
 pub mod systems;
 
+pub use engine::{Build, Engine, EngineSettings, Flavour, Joints, SceneError};
 pub use error::{ModelError, StepError};
 pub use evaluate::{Evaluation, evaluate};
 pub use integrate::{FixedStep, Method};

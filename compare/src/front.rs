@@ -105,6 +105,7 @@ impl Grid {
                                     substeps,
                                     stabilization_iterations,
                                     pgs_iterations,
+                                    ..Default::default()
                                 },
                             ));
                         }
@@ -190,6 +191,7 @@ impl FrontPoint {
             substeps: self.substeps,
             stabilization_iterations: self.stabilization_iterations,
             pgs_iterations: self.pgs_iterations,
+            ..Default::default()
         }
     }
 }

@@ -1,9 +1,9 @@
 //! Helpers every scene needs: a world with the scenario's settings, reading and writing the
 //! coordinates of 1-DoF multibody joints, and unwrapping body angles.
 
-use std::f64::consts::{PI, TAU};
-
 use rapier2d_f64::prelude::*;
+
+pub use analytic::engine::{Clock, UnwrappedAngle};
 
 use crate::settings::EngineSettings;
 
@@ -11,7 +11,7 @@ use crate::settings::EngineSettings;
 pub fn new_world(settings: &EngineSettings, gravity: Vector) -> PhysicsWorld {
     PhysicsWorld {
         gravity,
-        integration_parameters: settings.integration_parameters(),
+        integration_parameters: crate::settings::integration_parameters(settings),
         ..Default::default()
     }
 }
@@ -117,36 +117,6 @@ pub fn rail() -> PrismaticJointBuilder {
         .local_anchor2(Vector::ZERO)
 }
 
-/// Simulated time of a scene: the reset time plus whole ticks (no accumulated round-off).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Clock {
-    t0: f64,
-    ticks: u64,
-    dt: f64,
-}
-
-impl Clock {
-    /// At `t0`, ticking every `dt`.
-    pub fn new(t0: f64, dt: f64) -> Self {
-        Clock { t0, ticks: 0, dt }
-    }
-
-    /// One tick more.
-    pub fn tick(&mut self) {
-        self.ticks += 1;
-    }
-
-    /// The current time.
-    pub fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
-    }
-
-    /// The tick length.
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-}
-
 /// Sets the damping of the 1-DoF multibody joint `h` (a viscous generalised force `−d·q̇`,
 /// integrated by backward Euler).
 ///
@@ -164,44 +134,4 @@ pub fn set_dof_damping(world: &mut PhysicsWorld, h: MultibodyJointHandle, dampin
         .expect("link of a live joint")
         .assembly_id();
     mb.damping_mut()[start] = damping;
-}
-
-/// An angle that keeps counting past ±π: Rapier reports a body's rotation in (−π, π].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct UnwrappedAngle(f64);
-
-impl UnwrappedAngle {
-    /// Starts at `angle` (any real number).
-    pub fn new(angle: f64) -> Self {
-        UnwrappedAngle(angle)
-    }
-
-    /// Follows the wrapped reading `wrapped` by the shortest way (the body turns less than π
-    /// per step; Rapier's own cap is π/4 unless fast rotation is allowed).
-    pub fn follow(&mut self, wrapped: f64) {
-        let delta = (wrapped - self.0 + PI).rem_euclid(TAU) - PI;
-        self.0 += delta;
-    }
-
-    /// The unwrapped angle.
-    pub fn get(self) -> f64 {
-        self.0
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn unwrapped_angle_counts_turns() {
-        let mut a = UnwrappedAngle::new(3.0);
-        a.follow(-3.0); // crossed +π
-        assert!((a.get() - (TAU - 3.0)).abs() < 1e-15);
-        a.follow(3.0); // back
-        assert!((a.get() - 3.0).abs() < 1e-15);
-        let mut b = UnwrappedAngle::new(10.0);
-        b.follow((10.1f64 + PI).rem_euclid(TAU) - PI);
-        assert!((b.get() - 10.1).abs() < 1e-12);
-    }
 }

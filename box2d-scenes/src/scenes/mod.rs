@@ -1,0 +1,3 @@
+//! One file per system of the chapter.
+
+pub mod pendulum;
