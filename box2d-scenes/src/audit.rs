@@ -229,3 +229,133 @@ impl Audit {
         flags
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use analytic::systems::pendulum::Pendulum;
+    use analytic::{Params, Stepper};
+
+    use super::*;
+    use crate::scenes::integrator::IntegratorScene;
+    use crate::scenes::pendulum::PendulumScene;
+    use crate::world::{BodySpec, DEFAULT_GRAVITY};
+
+    fn settings() -> EngineSettings {
+        EngineSettings {
+            dt: 1.0 / 240.0,
+            substeps: 4,
+            ..Default::default()
+        }
+    }
+
+    fn pendulum(s: &EngineSettings) -> PendulumScene {
+        let p = Params::defaults(&<Pendulum as analytic::Model<2, 1>>::INFO);
+        let mut scene = PendulumScene::new(&p, s).unwrap();
+        scene.reset(0.0, &[0.5, 0.0]).unwrap();
+        scene
+    }
+
+    fn codes(scene: &dyn Stepper) -> Vec<&'static str> {
+        scene.audit().iter().map(|f| f.code).collect()
+    }
+
+    /// A compared scene as built raises only the flags of what it cannot change: soft joints
+    /// and f32 parameters.
+    #[test]
+    fn a_scene_as_built_shows_only_soft_joints_and_f32() {
+        let mut scene = pendulum(&settings());
+        scene.step(&[0.0]).unwrap();
+        assert_eq!(codes(&scene), ["box2d-soft-joints", "box2d-f32"]);
+    }
+
+    #[test]
+    fn sleep_left_on_is_flagged() {
+        let mut scene = pendulum(&settings());
+        scene.world_mut().enable_sleep(true);
+        scene.step(&[0.0]).unwrap();
+        assert!(codes(&scene).contains(&"box2d-sleep"));
+        let mut scene = pendulum(&settings());
+        let bob = scene.bob();
+        scene.world_mut().enable_body_sleep(bob, true);
+        scene.step(&[0.0]).unwrap();
+        assert!(codes(&scene).contains(&"box2d-sleep"));
+    }
+
+    #[test]
+    fn default_gravity_is_flagged() {
+        let mut scene = pendulum(&settings());
+        scene.world_mut().set_gravity((0.0, -DEFAULT_GRAVITY));
+        scene.step(&[0.0]).unwrap();
+        let flags = scene.audit();
+        let g = flags.iter().find(|f| f.code == "box2d-gravity").unwrap();
+        assert!(g.saw.contains("(0, -10)"), "{}", g.saw);
+    }
+
+    #[test]
+    fn hertz_zero_and_hertz_above_the_clamp_are_flagged() {
+        let zero = pendulum(&EngineSettings {
+            joint_hertz: Some(0.0),
+            ..settings()
+        });
+        assert!(codes(&zero).contains(&"box2d-hertz-zero"));
+        assert!(!codes(&zero).contains(&"box2d-soft-joints"));
+        let high = pendulum(&EngineSettings {
+            joint_hertz: Some(1000.0),
+            ..settings()
+        });
+        assert!(codes(&high).contains(&"box2d-hertz-clamped"));
+        let at = pendulum(&EngineSettings {
+            joint_hertz: Some(240.0),
+            ..settings()
+        });
+        assert!(!codes(&at).iter().any(|c| c.starts_with("box2d-hertz")));
+    }
+
+    /// Box2D caps |ω| at 0.25π/dt for a body without fast rotation (47.1 rad/s at 60 Hz): the
+    /// audit flags it, and Box2D's cap is what the audit says.
+    #[test]
+    fn the_angular_speed_cap_is_flagged() {
+        let s = EngineSettings::default();
+        let mut world = World::new(s.dt, s.substeps, 0.0);
+        let spinning = |fast| BodySpec {
+            angular_velocity: 60.0,
+            fast_rotation: fast,
+            locks: (true, true, false),
+            ..BodySpec::dynamic((0.0, 0.0), 1.0, 1.0)
+        };
+        let capped = world.create_body(spinning(false));
+        let free = world.create_body(spinning(true));
+        world.step();
+        let cap = MAX_ROTATION / s.dt;
+        assert!((world.angular_velocity(capped) - cap).abs() < 1e-4 * cap);
+        assert!((world.angular_velocity(free) - 60.0).abs() < 1e-4);
+        let mut audit = Audit::new(&s, 0.0);
+        audit.observe(&world);
+        assert!(audit.flags().iter().any(|f| f.code == "box2d-angular-cap"));
+    }
+
+    /// dt = 1/256 s and u = 0.5 m/s are f32-exact: no flag; u = 0.1 m/s is not.
+    #[test]
+    fn f32_rounding_is_flagged_only_when_a_value_rounds() {
+        let s = EngineSettings {
+            dt: 1.0 / 256.0,
+            substeps: 4,
+            ..Default::default()
+        };
+        let mut exact = IntegratorScene::new(&s).unwrap();
+        exact.step(&[0.5]).unwrap();
+        assert!(!codes(&exact).contains(&"box2d-f32"), "{:?}", exact.audit());
+        let mut rounded = IntegratorScene::new(&s).unwrap();
+        rounded.step(&[0.1]).unwrap();
+        assert!(codes(&rounded).contains(&"box2d-f32"));
+    }
+
+    #[test]
+    fn a_point_mass_below_the_inertia_floor_is_flagged() {
+        let p = Params::defaults(&<Pendulum as analytic::Model<2, 1>>::INFO);
+        let low = PendulumScene::with_inertia(&p, &settings(), 1e-7).unwrap();
+        assert!(codes(&low).contains(&"box2d-inertia"));
+        let ok = PendulumScene::with_inertia(&p, &settings(), MIN_INERTIA_RATIO).unwrap();
+        assert!(!codes(&ok).contains(&"box2d-inertia"));
+    }
+}

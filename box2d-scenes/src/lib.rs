@@ -14,6 +14,7 @@
 #![deny(missing_docs)]
 
 pub mod audit;
+pub mod lockstep;
 pub mod scenes;
 pub mod world;
 

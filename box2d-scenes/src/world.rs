@@ -99,6 +99,9 @@ pub struct BodySpec {
     /// Whether the body may exceed Box2D's angular speed cap of 0.25π/dt (true for every
     /// compared body; tests turn it off to see the audit flag it).
     pub fast_rotation: bool,
+    /// Motion locks (`b2MotionLocks`: x, y, rotation). A locked axis is held by the solver
+    /// itself, not by a soft joint: a carriage on a rail is a body with y and rotation locked.
+    pub locks: (bool, bool, bool),
 }
 
 impl BodySpec {
@@ -113,6 +116,16 @@ impl BodySpec {
             mass,
             inertia,
             fast_rotation: true,
+            locks: (false, false, false),
+        }
+    }
+
+    /// A dynamic carriage at `x` on the world's x axis: y and rotation locked.
+    pub fn carriage(x: f64, velocity: f64, mass: f64) -> Self {
+        BodySpec {
+            velocity: (velocity, 0.0),
+            locks: (false, true, true),
+            ..BodySpec::dynamic((x, 0.0), mass, mass)
         }
     }
 
@@ -222,6 +235,11 @@ impl World {
             def.enableSleep = false;
             def.isAwake = true;
             def.allowFastRotation = spec.fast_rotation;
+            def.motionLocks = b2::b2MotionLocks {
+                linearX: spec.locks.0,
+                linearY: spec.locks.1,
+                angularZ: spec.locks.2,
+            };
             let id = b2::b2CreateBody(self.id, &def);
             if spec.kind == Kind::Dynamic {
                 b2::b2Body_SetMassData(
@@ -284,6 +302,37 @@ impl World {
             def.base.constraintHertz = tuning.0 as f32;
             def.base.constraintDampingRatio = tuning.1 as f32;
             Joint(b2::b2CreatePrismaticJoint(self.id, &def))
+        }
+    }
+
+    /// A disk collider of `radius` centred on the body, with `friction` and no restitution; it
+    /// leaves the body's mass properties as set.
+    pub fn disk(&mut self, b: Body, radius: f64, friction: f64) {
+        // SAFETY: default definition; live body of this world. The shape updates the body's
+        // mass from its (zero) density, which Box2D requires before a step (it asserts on a
+        // body whose mass is left dirty); the mass set at creation is then put back.
+        unsafe {
+            let mass = b2::b2Body_GetMassData(b.0);
+            let def = shape_def(friction);
+            let circle = b2::b2Circle {
+                center: vec2(0.0, 0.0),
+                radius: radius as f32,
+            };
+            b2::b2CreateCircleShape(b.0, &def, &circle);
+            b2::b2Body_SetMassData(b.0, mass);
+        }
+    }
+
+    /// A segment collider from `p1` to `p2` in the body's frame, with `friction`.
+    pub fn segment(&mut self, b: Body, p1: (f64, f64), p2: (f64, f64), friction: f64) {
+        // SAFETY: default definition; live body of this world.
+        unsafe {
+            let def = shape_def(friction);
+            let segment = b2::b2Segment {
+                point1: vec2(p1.0, p1.1),
+                point2: vec2(p2.0, p2.1),
+            };
+            b2::b2CreateSegmentShape(b.0, &def, &segment);
         }
     }
 
@@ -401,6 +450,20 @@ impl Drop for World {
         // SAFETY: the world is live and destroyed once.
         unsafe { b2::b2DestroyWorld(self.id) }
     }
+}
+
+/// A shape definition with `friction`, no restitution and no density (the body's mass is set
+/// explicitly).
+///
+/// # Safety
+/// Calls Box2D's default-definition function (no preconditions).
+unsafe fn shape_def(friction: f64) -> b2::b2ShapeDef {
+    // SAFETY: no preconditions.
+    let mut def = unsafe { b2::b2DefaultShapeDef() };
+    def.material.friction = friction as f32;
+    def.material.restitution = 0.0;
+    def.density = 0.0;
+    def
 }
 
 fn frame(p: (f64, f64), angle: f64) -> b2::b2Transform {
