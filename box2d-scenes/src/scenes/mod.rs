@@ -8,3 +8,4 @@ pub mod mass_spring;
 pub mod pendulum;
 pub mod pneumatic_cylinder;
 pub mod segway;
+pub mod tank;
