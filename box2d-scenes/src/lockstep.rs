@@ -32,13 +32,13 @@ const PISTON_GYRATION: f64 = 0.01;
 /// The Box2D flavour of the co-simulated model `T` (its default variant), with its doc.
 pub const fn flavour<T: CoSimulated<N, M>, const N: usize, const M: usize>(
     doc: &'static str,
-) -> [Flavour; 1] {
-    [Flavour {
+) -> Flavour {
+    Flavour {
         name: "box2d",
         doc,
         joints: None,
         build: build::<T, N, M>,
-    }]
+    }
 }
 
 fn build<T: CoSimulated<N, M>, const N: usize, const M: usize>(

@@ -27,20 +27,20 @@ use crate::scenes::pendulum::BOB_INERTIA;
 use crate::world::{Body, BodySpec, Kind, World};
 
 /// The dynamic cart-pole's Box2D flavour.
-pub static CART_POLE_FLAVOURS: &[Flavour] = &[Flavour {
+pub const CART_POLE: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: carriage on a soft prismatic joint, tip on a soft revolute joint (J = 1e-5·mℓ²)",
     joints: None,
     build: |p, s| Ok(Box::new(CartPoleScene::new(p, s)?)),
-}];
+};
 
 /// The kinematic cart-pole's Box2D flavour.
-pub static KINEMATIC_FLAVOURS: &[Flavour] = &[Flavour {
+pub const KINEMATIC: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: kinematic carriage (speed ẋ + a·dt/2 per step), tip on a soft revolute joint",
     joints: None,
     build: |p, s| Ok(Box::new(KinematicCartPoleScene::new(p, s)?)),
-}];
+};
 
 /// The cart-pole of exercise 1.5 in Box2D, state `(x, θ, ẋ, θ̇)`, force `u` on the carriage.
 pub struct CartPoleScene {

@@ -13,13 +13,13 @@ use analytic::systems::dc_motor::{DcMotor, DcMotorFan};
 use crate::lockstep::flavour;
 
 /// The motor's Box2D flavour.
-pub static DC_MOTOR_FLAVOURS: [Flavour; 1] = flavour::<DcMotor, 2, 2>(
+pub const DC_MOTOR: Flavour = flavour::<DcMotor, 2, 2>(
     "Box2D v3: rotor with locked translation; torque K_phi·i − ρω − T_r held per step, current \
      advanced exactly in lockstep",
 );
 
 /// The motor-with-fan's Box2D flavour.
-pub static DC_MOTOR_FAN_FLAVOURS: [Flavour; 1] = flavour::<DcMotorFan, 2, 1>(
+pub const DC_MOTOR_FAN: Flavour = flavour::<DcMotorFan, 2, 1>(
     "Box2D v3: rotor with locked translation; torque K_phi·i − ρω − αω² held per step, current \
      advanced exactly in lockstep",
 );

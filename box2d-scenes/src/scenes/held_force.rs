@@ -27,15 +27,15 @@ use crate::audit::Audit;
 use crate::world::{Body, BodySpec, World};
 
 /// The second-order system's Box2D flavour.
-pub static SECOND_ORDER_FLAVOURS: &[Flavour] = &[Flavour {
+pub const SECOND_ORDER: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: unit mass with locked y and rotation, −a₀y − a₁ẏ + bu held per step",
     joints: None,
     build: |p, s| Ok(Box::new(HeldForceScene::new(Law::second_order(p), s)?)),
-}];
+};
 
 /// The position servo's Box2D flavour.
-pub static POSITION_FLAVOURS: &[Flavour] = &[Flavour {
+pub const SERVO_POSITION: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: rotor with locked translation, torque k(w − x) − αẋ held per step",
     joints: None,
@@ -45,10 +45,10 @@ pub static POSITION_FLAVOURS: &[Flavour] = &[Flavour {
             s,
         )?))
     },
-}];
+};
 
 /// The velocity servo's Box2D flavour.
-pub static VELOCITY_FLAVOURS: &[Flavour] = &[Flavour {
+pub const SERVO_VELOCITY: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: rotor with locked translation, torque k(w − ẋ) − αẋ held per step",
     joints: None,
@@ -58,10 +58,10 @@ pub static VELOCITY_FLAVOURS: &[Flavour] = &[Flavour {
             s,
         )?))
     },
-}];
+};
 
 /// The acceleration servo's Box2D flavour.
-pub static ACCELERATION_FLAVOURS: &[Flavour] = &[Flavour {
+pub const SERVO_ACCELERATION: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: rotor with locked translation, the loop u = k(w − ẍ) solved at the step's start, held",
     joints: None,
@@ -71,7 +71,7 @@ pub static ACCELERATION_FLAVOURS: &[Flavour] = &[Flavour {
             s,
         )?))
     },
-}];
+};
 
 /// Which servo loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -13,12 +13,12 @@ use crate::audit::Audit;
 use crate::world::{Body, BodySpec, Kind, World};
 
 /// The integrator's Box2D flavour.
-pub static INTEGRATOR_FLAVOURS: &[Flavour] = &[Flavour {
+pub const INTEGRATOR: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: kinematic body, velocity = u (f32)",
     joints: None,
     build: |_, s| Ok(Box::new(IntegratorScene::new(s)?)),
-}];
+};
 
 /// The integrator of exercise 1.1 in Box2D, state `x`, input `u` (a speed).
 pub struct IntegratorScene {

@@ -18,12 +18,12 @@ use crate::world::{Body, BodySpec, World};
 pub const GAP: f64 = 1.0;
 
 /// The mass-spring system's Box2D flavour.
-pub static MASS_SPRING_FLAVOURS: &[Flavour] = &[Flavour {
+pub const MASS_SPRING: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: two locked-axis carriages, springs and friction as forces held per step",
     joints: None,
     build: |p, s| Ok(Box::new(MassSpringScene::new(p, s)?)),
-}];
+};
 
 /// The mass-spring system of exercise 1.3 in Box2D, state `(q₁, q₂, q̇₁, q̇₂)`, force `u` on
 /// carriage 2.

@@ -26,20 +26,20 @@ use crate::world::{Body, BodySpec, World};
 pub const BOB_INERTIA: f64 = 1e-5;
 
 /// The pendulum's Box2D flavour.
-pub static PENDULUM_FLAVOURS: &[Flavour] = &[Flavour {
+pub const PENDULUM: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: bob on a soft revolute joint (J = 1e-5·mℓ²)",
     joints: None,
     build: |p, s| Ok(Box::new(PendulumScene::new(p, s)?)),
-}];
+};
 
 /// The Hamiltonian pendulum's Box2D flavour: the pendulum's, through `p = mℓ²q̇`.
-pub static HAMILTON_FLAVOURS: &[Flavour] = &[Flavour {
+pub const HAMILTON: Flavour = Flavour {
     name: "box2d",
     doc: "the pendulum's Box2D scene through p = mℓ²q̇",
     joints: None,
     build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s)?)),
-}];
+};
 
 /// The pendulum of exercise 1.4 in Box2D, state `(q, q̇)`, input torque `u`.
 pub struct PendulumScene {

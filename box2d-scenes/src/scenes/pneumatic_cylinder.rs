@@ -13,7 +13,7 @@ use analytic::systems::pneumatic_cylinder::PneumaticCylinder;
 use crate::lockstep::flavour;
 
 /// The cylinder's Box2D flavour.
-pub static PNEUMATIC_CYLINDER_FLAVOURS: [Flavour; 1] = flavour::<PneumaticCylinder, 3, 1>(
+pub const PNEUMATIC_CYLINDER: Flavour = flavour::<PneumaticCylinder, 3, 1>(
     "Box2D v3: piston with locked y and rotation; force p·a − k·z held per step, pressure \
      advanced exactly in lockstep",
 );

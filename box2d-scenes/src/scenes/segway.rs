@@ -30,12 +30,12 @@ pub const FRICTION: f64 = 1.0;
 const GROUND_HALF_LENGTH: f64 = 1.0e4;
 
 /// The segway's Box2D flavour.
-pub static SEGWAY_FLAVOURS: &[Flavour] = &[Flavour {
+pub const SEGWAY: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: disk on a ground segment, friction 1 (soft contact), body on a soft pin",
     joints: None,
     build: |p, s| Ok(Box::new(SegwayScene::new(p, s)?)),
-}];
+};
 
 /// The segway of exercise 1.7 in Box2D, state `(α, θ, α̇, θ̇)`, torque `u`.
 pub struct SegwayScene {

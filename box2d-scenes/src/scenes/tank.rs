@@ -29,12 +29,12 @@ use crate::world::{Body, BodySpec, World};
 pub const TANK_MASS: f64 = 20.0;
 
 /// The tank's Box2D flavour.
-pub static TANK_FLAVOURS: &[Flavour] = &[Flavour {
+pub const TANK: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: chassis whose lateral velocity is cancelled by an impulse before and after each step",
     joints: None,
     build: |p, s| Ok(Box::new(TankScene::new(p, s)?)),
-}];
+};
 
 /// The tank of exercise 1.10 in Box2D, state `(x, y, θ, v1, v2)`, inputs `(u1, u2)`.
 pub struct TankScene {
