@@ -1,7 +1,7 @@
 //! What every engine's scenes share: the engine settings a scenario can vary, the flavours a
 //! system's second formulation comes in, and why a scene could not be built.
 //!
-//! These types live here, beside the [`Stepper`](crate::Stepper) interface, so that the Rapier
+//! These types live here, beside the [`Stepper`] interface, so that the Rapier
 //! scenes and the Box2D scenes use one flavour type without either crate knowing the other.
 //! Each engine crate turns [`EngineSettings`] into its own parameters (Rapier's
 //! `IntegrationParameters`, Box2D's step and joint tuning) and ignores what it has no use for.

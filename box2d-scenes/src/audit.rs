@@ -73,7 +73,7 @@ impl Audit {
                 self.default_softness = true;
                 DEFAULT_JOINT_HERTZ
             }
-            Some(hz) if hz == 0.0 => {
+            Some(0.0) => {
                 self.hertz_zero = true;
                 stiffest
             }

@@ -339,7 +339,7 @@ mod tests {
             drifts[2] > 1.3 * drifts[0] && drifts[2] < 3.0 * drifts[0],
             "{drifts:?}"
         );
-        assert!(!(drifts[3] < 100.0 * drifts[0]), "{drifts:?}");
+        assert!(drifts[3] >= 100.0 * drifts[0], "{drifts:?}");
     }
 
     #[test]
