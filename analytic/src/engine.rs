@@ -219,36 +219,6 @@ pub enum SceneError {
     Model(#[from] crate::ModelError),
 }
 
-/// Simulated time of a scene: the reset time plus whole ticks (no accumulated round-off).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Clock {
-    t0: f64,
-    ticks: u64,
-    dt: f64,
-}
-
-impl Clock {
-    /// At `t0`, ticking every `dt`.
-    pub fn new(t0: f64, dt: f64) -> Self {
-        Clock { t0, ticks: 0, dt }
-    }
-
-    /// One tick more.
-    pub fn tick(&mut self) {
-        self.ticks += 1;
-    }
-
-    /// The current time.
-    pub fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.dt
-    }
-
-    /// The tick length.
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-}
-
 /// An angle that keeps counting past ±π: engines report a body's rotation in (−π, π].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct UnwrappedAngle(f64);

@@ -3,14 +3,15 @@
 //!
 //! Each system of the seed chapter (a robotics textbook's chapter 1, "Modeling") is a
 //! [`Model`]: the book's state, input, output and parameter names in the book's order, its
-//! vector field `f`, its output `g` and, where the book gives one, its energy. The registry
-//! ([`registry::MODELS`]) lists them all; the command line and the comparator see them
-//! through [`DynModel`].
+//! vector field `f`, its output `g` and, where the book gives one, its energy. Each file of
+//! [`systems`] exports its [`ModelSpec`]; the one table of systems is `compare::registry`
+//! (this crate cannot see it: it lists the flavours too); the command line and the comparator
+//! see a model through [`DynModel`].
 //!
 //! ```
-//! use analytic::{Params, registry};
+//! use analytic::Params;
 //!
-//! let spec = registry::find("pendulum")?;
+//! let spec = &analytic::systems::pendulum::SPEC;
 //! let params = Params::resolve(spec.info, &[("m".into(), 2.0), ("l".into(), 1.5)])?;
 //! let pendulum = spec.build(&params, 0)?;
 //! let mut dx = [0.0; 2];
@@ -22,31 +23,34 @@
 pub mod checks;
 pub mod cosim;
 pub mod engine;
+pub mod erased;
 pub mod error;
 pub mod evaluate;
 pub mod formulations;
+pub mod info;
 pub mod integrate;
 pub mod maxplus;
 pub mod model;
 pub mod num;
 pub mod params;
 pub mod reference;
-pub mod registry;
 pub mod sample;
 pub mod signal;
 pub mod stepper;
 pub mod systems;
 
 pub use engine::{Build, Engine, EngineSettings, Flavour, Joints, SceneError};
+pub use erased::{DynModel, Erased, ModelSpec};
 pub use error::{ModelError, StepError};
 pub use evaluate::{Evaluation, evaluate};
-pub use integrate::{FixedStep, Method};
-pub use model::{
-    Domain, DynModel, Erased, Kind, Model, ModelInfo, ModelSpec, PARAM_SPAN, ParamSpec, PlanarPath,
-    SamplingBox, StateDomain, Var, VariantSpec,
+pub use info::{
+    Domain, Kind, ModelInfo, PARAM_SPAN, ParamSpec, PlanarPath, SamplingBox, StateDomain, Var,
+    VariantSpec,
 };
+pub use integrate::{FixedStep, Method};
+pub use model::Model;
 pub use num::Num;
 pub use params::Params;
 pub use reference::{Reference, Tolerance};
 pub use signal::{Signal, SignalError};
-pub use stepper::{AuditFlag, Stepper};
+pub use stepper::{AuditFlag, Clock, Stepper};

@@ -15,7 +15,7 @@
 //! 200 rad/s at 60 Hz is 3.3 rad per step, past Box2D's 0.25π cap).
 
 use analytic::cosim::{CoSimulated, Dof, exchange};
-use analytic::engine::Clock;
+use analytic::Clock;
 use analytic::stepper::check_reached;
 use analytic::{AuditFlag, EngineSettings, Flavour, Params, SceneError, StepError, Stepper};
 use nalgebra::SVector;

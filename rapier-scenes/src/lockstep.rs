@@ -20,6 +20,7 @@
 //! the piston's distance from its line.
 
 use analytic::cosim::{CoSimulated, Dof, exchange};
+use analytic::stepper::Clock;
 use analytic::stepper::check_reached;
 use analytic::{AuditFlag, Params, StepError, Stepper};
 use nalgebra::SVector;
@@ -37,26 +38,30 @@ const ROTOR_MASS: f64 = 1.0;
 /// Radius of gyration given to a piston, m (its rotation is locked by the joint).
 const PISTON_GYRATION: f64 = 0.01;
 
-/// The impulse and multibody flavours of the co-simulated model `T` (its default variant),
-/// with their one-line docs.
-pub const fn flavours<T: CoSimulated<N, M>, const N: usize, const M: usize>(
-    impulse: &'static str,
-    multibody: &'static str,
-) -> [Flavour; 2] {
-    [
-        Flavour {
-            name: "impulse",
-            doc: impulse,
-            joints: Some(Joints::Impulse),
-            build: build::<T, N, M, false>,
-        },
-        Flavour {
-            name: "multibody",
-            doc: multibody,
-            joints: Some(Joints::Multibody),
-            build: build::<T, N, M, true>,
-        },
-    ]
+/// The impulse flavour of the co-simulated model `T` (its default variant), with its one-line
+/// doc: the body on an impulse joint.
+pub const fn impulse<T: CoSimulated<N, M>, const N: usize, const M: usize>(
+    doc: &'static str,
+) -> Flavour {
+    Flavour {
+        name: "impulse",
+        doc,
+        joints: Some(Joints::Impulse),
+        build: build::<T, N, M, false>,
+    }
+}
+
+/// The multibody flavour of the co-simulated model `T` (its default variant), with its
+/// one-line doc: the body as a multibody link.
+pub const fn multibody<T: CoSimulated<N, M>, const N: usize, const M: usize>(
+    doc: &'static str,
+) -> Flavour {
+    Flavour {
+        name: "multibody",
+        doc,
+        joints: Some(Joints::Multibody),
+        build: build::<T, N, M, true>,
+    }
 }
 
 fn build<T: CoSimulated<N, M>, const N: usize, const M: usize, const MULTIBODY: bool>(
@@ -86,8 +91,7 @@ pub struct LockstepScene<T, const N: usize, const M: usize> {
     link: Option<MultibodyJointHandle>,
     /// The book state at the current tick (its mechanical part as last read from the engine).
     x: SVector<f64, N>,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     audit: Audit,
 }
 
@@ -103,8 +107,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> LockstepScene<T, N, M
             body: RigidBodyHandle::invalid(),
             link: None,
             x: SVector::zeros(),
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, settings.dt),
             audit: Audit::new(settings),
         };
         let mut x = SVector::zeros();
@@ -186,8 +189,7 @@ fn read(
 
 impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for LockstepScene<T, N, M> {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.settings.dt);
         self.build(SVector::from_column_slice(x));
         Ok(())
     }
@@ -210,7 +212,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for LockstepS
             world.step();
             read(world, body, link, T::DOF)
         });
-        self.ticks += 1;
+        self.clock.tick();
         self.audit.observe(&self.world);
         check_reached(&self.model, self.time(), &self.x)
     }
@@ -225,7 +227,7 @@ impl<T: CoSimulated<N, M>, const N: usize, const M: usize> Stepper for LockstepS
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.settings.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {

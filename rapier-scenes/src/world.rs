@@ -3,7 +3,8 @@
 
 use rapier2d_f64::prelude::*;
 
-pub use analytic::engine::{Clock, UnwrappedAngle};
+pub use analytic::engine::UnwrappedAngle;
+pub use analytic::stepper::Clock;
 
 use crate::settings::EngineSettings;
 

@@ -17,7 +17,8 @@
 //! constraint residual is the larger of `| |AB| − ℓ |` and the carriage's distance from the
 //! rail, m.
 
-use analytic::engine::{Clock, UnwrappedAngle};
+use analytic::Clock;
+use analytic::engine::UnwrappedAngle;
 use analytic::systems::cart_pole::{CartPole, CartPoleParams};
 use analytic::systems::cart_pole_kinematic::CartPoleKinematic;
 use analytic::{AuditFlag, EngineSettings, Flavour, Model, Params, SceneError, StepError, Stepper};

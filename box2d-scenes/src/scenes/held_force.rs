@@ -16,7 +16,8 @@
 //! order in dt whatever the substeps. The degree of freedom is kept by motion locks, held
 //! exactly: the residual is 0.
 
-use analytic::engine::{Clock, UnwrappedAngle};
+use analytic::Clock;
+use analytic::engine::UnwrappedAngle;
 use analytic::systems::second_order::SecondOrder;
 use analytic::systems::servo::{Servo, ServoAcceleration, ServoPosition, ServoVelocity};
 use analytic::{

@@ -5,7 +5,7 @@
 //! error of up to 2⁻²⁴ of `u·dt` per step (the f32 floor); the position itself is `f64`. Zero
 //! gravity: the rail is horizontal.
 
-use analytic::engine::Clock;
+use analytic::Clock;
 use analytic::systems::integrator::Integrator;
 use analytic::{AuditFlag, EngineSettings, Flavour, Model, SceneError, StepError, Stepper};
 

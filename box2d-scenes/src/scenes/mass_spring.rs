@@ -7,7 +7,7 @@
 //! step and held as forces over its substeps (Box2D clears forces after each step), so the
 //! flavour is first order in dt whatever the substeps, like Rapier's `explicit-forces`.
 
-use analytic::engine::Clock;
+use analytic::Clock;
 use analytic::systems::mass_spring::MassSpring;
 use analytic::{AuditFlag, EngineSettings, Flavour, Model, Params, SceneError, StepError, Stepper};
 

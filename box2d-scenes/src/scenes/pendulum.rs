@@ -15,7 +15,8 @@
 //! scene: `q` = the unwrapped `atan2(r_x, −r_y)`, `q̇ = (r × v)/|r|²`. The constraint residual is
 //! `| |r| − ℓ |`, the joint's drift.
 
-use analytic::engine::{Clock, UnwrappedAngle};
+use analytic::Clock;
+use analytic::engine::UnwrappedAngle;
 use analytic::systems::{hamilton_pendulum::HamiltonPendulum, pendulum::Pendulum};
 use analytic::{AuditFlag, EngineSettings, Flavour, Params, SceneError, StepError, Stepper};
 

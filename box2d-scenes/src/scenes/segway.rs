@@ -15,7 +15,8 @@
 //! velocity, `θ` and `θ̇` from the rod `B − A` (not the body's own rotation: see the pendulum
 //! scene). The constraint residual is the wheel's slip `|v_A,x + a·α̇|`, m/s.
 
-use analytic::engine::{Clock, UnwrappedAngle};
+use analytic::Clock;
+use analytic::engine::UnwrappedAngle;
 use analytic::systems::segway::Segway;
 use analytic::{AuditFlag, EngineSettings, Flavour, Model, Params, SceneError, StepError, Stepper};
 

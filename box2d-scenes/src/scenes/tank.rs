@@ -17,7 +17,8 @@
 //! `v1 = v·e_θ − (ℓ/2)·θ̇`, `v2 = v·e_θ + (ℓ/2)·θ̇`. The residual is the lateral velocity at the
 //! end of a step, before the impulse that cancels it.
 
-use analytic::engine::{Clock, UnwrappedAngle};
+use analytic::Clock;
+use analytic::engine::UnwrappedAngle;
 use analytic::systems::tank::Tank;
 use analytic::{AuditFlag, EngineSettings, Flavour, Model, Params, SceneError, StepError, Stepper};
 

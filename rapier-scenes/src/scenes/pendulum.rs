@@ -24,6 +24,7 @@
 //! back it falls as dt² (5.8e-4, 3.4e-5, 2.0e-6). The constraint residual is
 //! `| |bob − pivot| − ℓ |`, the joint's drift.
 
+use analytic::stepper::Clock;
 use analytic::systems::{hamilton_pendulum::HamiltonPendulum, pendulum::Pendulum};
 use analytic::{AuditFlag, Params, StepError, Stepper};
 use rapier2d_f64::prelude::*;
@@ -39,43 +40,43 @@ use crate::world::{
 /// Angular inertia of the impulse-joint bob about its centre, as a fraction of `mℓ²`.
 pub const IMPULSE_BOB_INERTIA: f64 = 1e-9;
 
-/// The pendulum's flavours.
-pub static PENDULUM_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "bob held by an impulse revolute joint (maximal coordinates, J = 1e-9·mℓ²)",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Impulse)?)),
-    },
-    Flavour {
-        name: "multibody",
-        doc: "bob as a multibody link (reduced coordinates, damping zeroed)",
-        joints: Some(Joints::Multibody),
-        build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Multibody)?)),
-    },
-];
+/// The pendulum's `impulse` flavour.
+pub const PENDULUM_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "bob held by an impulse revolute joint (maximal coordinates, J = 1e-9·mℓ²)",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Impulse)?)),
+};
 
-/// The Hamiltonian pendulum's flavours: the pendulum's, through `p = mℓ²q̇`.
-pub static HAMILTON_FLAVOURS: &[Flavour] = &[
-    Flavour {
-        name: "impulse",
-        doc: "the pendulum's impulse scene through p = mℓ²q̇",
-        joints: Some(Joints::Impulse),
-        build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s, Joints::Impulse)?)),
+/// The pendulum's `multibody` flavour.
+pub const PENDULUM_MULTIBODY: Flavour = Flavour {
+    name: "multibody",
+    doc: "bob as a multibody link (reduced coordinates, damping zeroed)",
+    joints: Some(Joints::Multibody),
+    build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Multibody)?)),
+};
+
+/// The Hamiltonian pendulum's `impulse` flavour: the pendulum's, through `p = mℓ²q̇`.
+pub const HAMILTON_IMPULSE: Flavour = Flavour {
+    name: "impulse",
+    doc: "the pendulum's impulse scene through p = mℓ²q̇",
+    joints: Some(Joints::Impulse),
+    build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s, Joints::Impulse)?)),
+};
+
+/// The Hamiltonian pendulum's `multibody` flavour: the pendulum's, through `p = mℓ²q̇`.
+pub const HAMILTON_MULTIBODY: Flavour = Flavour {
+    name: "multibody",
+    doc: "the pendulum's multibody scene through p = mℓ²q̇",
+    joints: Some(Joints::Multibody),
+    build: |p, s| {
+        Ok(Box::new(HamiltonPendulumScene::new(
+            p,
+            s,
+            Joints::Multibody,
+        )?))
     },
-    Flavour {
-        name: "multibody",
-        doc: "the pendulum's multibody scene through p = mℓ²q̇",
-        joints: Some(Joints::Multibody),
-        build: |p, s| {
-            Ok(Box::new(HamiltonPendulumScene::new(
-                p,
-                s,
-                Joints::Multibody,
-            )?))
-        },
-    },
-];
+};
 
 /// The pendulum of exercise 1.4 in Rapier, state `(q, q̇)`, input torque `u`.
 pub struct PendulumScene {
@@ -87,8 +88,7 @@ pub struct PendulumScene {
     /// The multibody joint, in the multibody flavour.
     link: Option<MultibodyJointHandle>,
     angle: UnwrappedAngle,
-    t0: f64,
-    ticks: u64,
+    clock: Clock,
     audit: Audit,
 }
 
@@ -109,8 +109,7 @@ impl PendulumScene {
             bob: RigidBodyHandle::invalid(),
             link: None,
             angle: UnwrappedAngle::new(0.0),
-            t0: 0.0,
-            ticks: 0,
+            clock: Clock::new(0.0, settings.dt),
             audit: Audit::new(settings),
         };
         scene.build(0.0, 0.0);
@@ -164,8 +163,7 @@ impl PendulumScene {
 
 impl Stepper for PendulumScene {
     fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.t0 = t;
-        self.ticks = 0;
+        self.clock = Clock::new(t, self.settings.dt);
         self.build(x[0], x[1]);
         Ok(())
     }
@@ -175,7 +173,7 @@ impl Stepper for PendulumScene {
         bob.reset_torques(false);
         bob.add_torque(u[0], false);
         self.world.step();
-        self.ticks += 1;
+        self.clock.tick();
         if self.link.is_none() {
             let r = self.world.bodies[self.bob].translation();
             self.angle.follow(r.x.atan2(-r.y));
@@ -206,7 +204,7 @@ impl Stepper for PendulumScene {
     }
 
     fn time(&self) -> f64 {
-        self.t0 + self.ticks as f64 * self.settings.dt
+        self.clock.time()
     }
 
     fn dt(&self) -> f64 {
