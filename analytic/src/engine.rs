@@ -193,6 +193,8 @@ pub struct Flavour {
     pub doc: &'static str,
     /// Joint kind, for `--joints`.
     pub joints: Option<Joints>,
+    /// The engine (or independent formulation) behind it, for `xval list`.
+    pub engine: Engine,
     /// Builds the formulation.
     pub build: Build,
 }

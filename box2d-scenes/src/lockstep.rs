@@ -37,6 +37,7 @@ pub const fn flavour<T: CoSimulated<N, M>, const N: usize, const M: usize>(
         name: "box2d",
         doc,
         joints: None,
+        engine: analytic::Engine::Box2d,
         build: build::<T, N, M>,
     }
 }

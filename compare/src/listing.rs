@@ -44,9 +44,29 @@ fn system_json(s: &System) -> Value {
         "default_state": scenario.initial_state,
         "variants": info.variants.iter().map(|v| v.name).collect::<Vec<_>>(),
         "flavours": s.flavours.iter().map(|f| f.name).collect::<Vec<_>>(),
+        "engines": s.flavours.iter()
+            .map(|f| (f.name.to_string(), json!(f.engine.name())))
+            .collect::<serde_json::Map<String, Value>>(),
         "energy": info.energy,
         "path": s.model.path.map(|p| [info.states[p.x].name, info.states[p.y].name]),
     })
+}
+
+/// The flavours' names grouped by engine, in registry order: `impulse, multibody (rapier);
+/// box2d (box2d)`.
+fn by_engine(flavours: &[analytic::Flavour]) -> String {
+    let mut groups: Vec<(analytic::Engine, Vec<&str>)> = Vec::new();
+    for f in flavours {
+        match groups.iter_mut().find(|(e, _)| *e == f.engine) {
+            Some((_, names)) => names.push(f.name),
+            None => groups.push((f.engine, vec![f.name])),
+        }
+    }
+    groups
+        .iter()
+        .map(|(e, names)| format!("{} ({})", names.join(", "), e.name()))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// One row per system, then a line on the parameters' admitted ranges.
@@ -65,7 +85,7 @@ pub fn text() -> String {
                     .map(|p| format!("{}={}", p.name, p.default))
                     .collect::<Vec<_>>()
                     .join(" "),
-                s.flavour_names(),
+                by_engine(s.flavours),
             ]
         })
         .collect();

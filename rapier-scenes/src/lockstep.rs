@@ -47,6 +47,7 @@ pub const fn impulse<T: CoSimulated<N, M>, const N: usize, const M: usize>(
         name: "impulse",
         doc,
         joints: Some(Joints::Impulse),
+        engine: analytic::Engine::Rapier,
         build: build::<T, N, M, false>,
     }
 }
@@ -60,6 +61,7 @@ pub const fn multibody<T: CoSimulated<N, M>, const N: usize, const M: usize>(
         name: "multibody",
         doc,
         joints: Some(Joints::Multibody),
+        engine: analytic::Engine::Rapier,
         build: build::<T, N, M, true>,
     }
 }

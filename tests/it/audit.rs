@@ -142,6 +142,7 @@ static EXPLICIT: Flavour = Flavour {
     name: "explicit-gravity",
     doc: "multibody pendulum with gravity as a user torque held over each step",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(ExplicitGravity::new(p, s)?)),
 };
 

@@ -142,6 +142,7 @@ static BIASED: Flavour = Flavour {
     name: "biased",
     doc: "multibody pendulum reading q̇ back 1e-6 too high",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: biased,
 };
 

@@ -81,6 +81,7 @@ static MISMATCHED: Flavour = Flavour {
     name: "mismatched",
     doc: "multibody pendulum with g = 9.9 (the model has 9.81)",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: mismatched,
 };
 

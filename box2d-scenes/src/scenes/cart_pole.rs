@@ -32,6 +32,7 @@ pub const CART_POLE: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: carriage on a soft prismatic joint, tip on a soft revolute joint (J = 1e-5·mℓ²)",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(CartPoleScene::new(p, s)?)),
 };
 
@@ -40,6 +41,7 @@ pub const KINEMATIC: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: kinematic carriage (speed ẋ + a·dt/2 per step), tip on a soft revolute joint",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(KinematicCartPoleScene::new(p, s)?)),
 };
 

@@ -32,6 +32,7 @@ pub const SECOND_ORDER: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: unit mass with locked y and rotation, −a₀y − a₁ẏ + bu held per step",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(HeldForceScene::new(Law::second_order(p), s)?)),
 };
 
@@ -40,6 +41,7 @@ pub const SERVO_POSITION: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: rotor with locked translation, torque k(w − x) − αẋ held per step",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| {
         Ok(Box::new(HeldForceScene::new(
             Law::servo(p, Loop::Position),
@@ -53,6 +55,7 @@ pub const SERVO_VELOCITY: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: rotor with locked translation, torque k(w − ẋ) − αẋ held per step",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| {
         Ok(Box::new(HeldForceScene::new(
             Law::servo(p, Loop::Velocity),
@@ -66,6 +69,7 @@ pub const SERVO_ACCELERATION: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: rotor with locked translation, the loop u = k(w − ẍ) solved at the step's start, held",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| {
         Ok(Box::new(HeldForceScene::new(
             Law::servo(p, Loop::Acceleration),

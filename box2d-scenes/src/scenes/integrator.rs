@@ -17,6 +17,7 @@ pub const INTEGRATOR: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: kinematic body, velocity = u (f32)",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |_, s| Ok(Box::new(IntegratorScene::new(s)?)),
 };
 

@@ -22,6 +22,7 @@ pub const MASS_SPRING: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: two locked-axis carriages, springs and friction as forces held per step",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(MassSpringScene::new(p, s)?)),
 };
 

@@ -31,6 +31,7 @@ pub const PENDULUM: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: bob on a soft revolute joint (J = 1e-5·mℓ²)",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(PendulumScene::new(p, s)?)),
 };
 
@@ -39,6 +40,7 @@ pub const HAMILTON: Flavour = Flavour {
     name: "box2d",
     doc: "the pendulum's Box2D scene through p = mℓ²q̇",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s)?)),
 };
 

@@ -35,6 +35,7 @@ pub const SEGWAY: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: disk on a ground segment, friction 1 (soft contact), body on a soft pin",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(SegwayScene::new(p, s)?)),
 };
 

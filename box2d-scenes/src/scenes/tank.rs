@@ -34,6 +34,7 @@ pub const TANK: Flavour = Flavour {
     name: "box2d",
     doc: "Box2D v3: chassis whose lateral velocity is cancelled by an impulse before and after each step",
     joints: None,
+    engine: analytic::Engine::Box2d,
     build: |p, s| Ok(Box::new(TankScene::new(p, s)?)),
 };
 

@@ -35,6 +35,7 @@ pub const FLAVOURS: &[Flavour] = &[Flavour {
     doc: "token game of the timed event graph derived from A (one place and one bus per finite \
           a_ij)",
     joints: None,
+    engine: analytic::Engine::Formulation,
     build: |p, s| {
         one_event_per_tick(s)?;
         let bus = BusNetwork::new(p, 0)?;

@@ -32,6 +32,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::CART_POLE_IMPULSE,
     scene::CART_POLE_MULTIBODY,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::cart_pole::CART_POLE,
 ];
 
 /// Released at rest 0.5 rad from hanging, free, 10 s (about five swings).

@@ -31,6 +31,9 @@ pub const SYSTEM: System = System {
 pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::KINEMATIC_CARRIAGE,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::cart_pole::KINEMATIC,
 ];
 
 /// Released 0.5 rad from hanging while the carriage shakes at 2 m/s², 0.5 Hz, 10 s.

@@ -40,6 +40,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::DC_MOTOR_IMPULSE,
     scene::DC_MOTOR_MULTIBODY,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::dc_motor::DC_MOTOR,
 ];
 
 /// DC motor (1.14 part 1): from rest, 100 V applied; a 20 N·m load from t = 0.5 s; 1 s at

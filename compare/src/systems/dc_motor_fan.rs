@@ -40,6 +40,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::DC_MOTOR_FAN_IMPULSE,
     scene::DC_MOTOR_FAN_MULTIBODY,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::dc_motor::DC_MOTOR_FAN,
 ];
 
 /// DC motor driving a fan (1.14 part 2): from rest, 100 V; 1 s at Rapier's defaults.

@@ -34,6 +34,7 @@ pub const FLAVOURS: &[Flavour] = &[
         doc: "individual couples, newborn then fertile, one newborn per fertile couple a year; \
               exact integers",
         joints: None,
+        engine: analytic::Engine::Formulation,
         build: |_, s| {
             one_event_per_tick(s)?;
             Ok(Box::new(RabbitFarm::new()))
@@ -43,6 +44,7 @@ pub const FLAVOURS: &[Flavour] = &[
         name: "recurrence",
         doc: "y(k+2) = y(k+1) + y(k) in u64, every addition checked",
         joints: None,
+        engine: analytic::Engine::Formulation,
         build: |_, s| {
             one_event_per_tick(s)?;
             Ok(Box::new(Recurrence::new()))

@@ -24,6 +24,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::HAMILTON_IMPULSE,
     scene::HAMILTON_MULTIBODY,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::pendulum::HAMILTON,
 ];
 
 /// The pendulum's default through `p = mℓ²q̇` (with m = ℓ = 1, p = q̇: same numbers).

@@ -25,6 +25,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::INTEGRATOR_KINEMATIC,
     scene::INTEGRATOR_VELOCITY_MOTOR,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::integrator::INTEGRATOR,
 ];
 
 /// A 1 m/s, 0.5 Hz sine velocity for 10 s at Rapier's default settings.

@@ -46,6 +46,9 @@ pub const FLAVOURS: &[Flavour] = &[
     scene::MASS_SPRING_EXPLICIT_FORCES,
     scene::MASS_SPRING_MOTOR_SPRING,
     scene::MASS_SPRING_LINEAR_DAMPING,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::mass_spring::MASS_SPRING,
 ];
 
 /// Carriage 1 released from 0.5 m, carriage 2 from −0.5 m, a 1 N sine force at 0.5 Hz on

@@ -25,6 +25,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::PENDULUM_IMPULSE,
     scene::PENDULUM_MULTIBODY,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::pendulum::PENDULUM,
 ];
 
 /// Swinging from 0.5 rad for 20 s (ten periods) at Rapier's default settings

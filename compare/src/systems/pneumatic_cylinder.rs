@@ -47,6 +47,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::PNEUMATIC_CYLINDER_IMPULSE,
     scene::PNEUMATIC_CYLINDER_MULTIBODY,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::pneumatic_cylinder::PNEUMATIC_CYLINDER,
 ];
 
 /// Pneumatic cylinder (1.17): from z = 0.1 m at rest, p = 1 bar, no flow: the piston

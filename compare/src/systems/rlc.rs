@@ -29,6 +29,7 @@ pub const FLAVOURS: &[Flavour] = &[Flavour {
     doc: "the two mesh equations and the node equation as they stand, a linear solve for i₁ per \
           evaluation; same-class integrator",
     joints: None,
+    engine: analytic::Engine::Formulation,
     build: |p, s| {
         s.validate()?;
         let raw = KirchhoffRlc(Rlc::from_params(p));

@@ -39,6 +39,9 @@ pub const FLAVOURS: &[Flavour] = &[
     scene::SECOND_ORDER_EXPLICIT_FORCES,
     scene::SECOND_ORDER_MOTOR_SPRING,
     scene::SECOND_ORDER_MULTIBODY_SPRING,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::held_force::SECOND_ORDER,
 ];
 
 /// From 1 m at rest, driven by a unit sine at 0.25 Hz (below the 0.32 Hz resonance), 20 s.

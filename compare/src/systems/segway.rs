@@ -32,6 +32,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::SEGWAY_CONTACT,
     scene::SEGWAY_COUPLED,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::segway::SEGWAY,
 ];
 
 /// Released at rest with the body 0.5 rad from hanging, motor off, 10 s (the reasons of the

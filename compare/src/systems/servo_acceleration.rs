@@ -31,6 +31,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::ACCELERATION_MOTOR,
     scene::ACCELERATION_SAMPLED,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::held_force::SERVO_ACCELERATION,
 ];
 
 /// From rest, a 10 rad/s², 0.5 Hz sine acceleration setpoint, 10 s, at one substep per step

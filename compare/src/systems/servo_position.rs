@@ -30,6 +30,9 @@ pub const SYSTEM: System = System {
 pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::POSITION_MOTOR,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::held_force::SERVO_POSITION,
 ];
 
 /// Tracking a 1 rad, 0.5 Hz sine from on its path (x = 0, ẋ = π rad/s), 10 s.

@@ -30,6 +30,9 @@ pub const SYSTEM: System = System {
 pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::VELOCITY_MOTOR,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::held_force::SERVO_VELOCITY,
 ];
 
 /// Holding 5 rad/s from 5 rad/s, with a 2 rad/s, 0.5 Hz ripple on the setpoint, 10 s.

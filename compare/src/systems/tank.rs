@@ -38,6 +38,9 @@ pub const FLAVOURS: &[Flavour] = &[
     // Rapier
     scene::TANK_IMPULSE,
     scene::TANK_RAIL,
+    // Box2D
+    #[cfg(feature = "box2d")]
+    box2d_scenes::scenes::tank::TANK,
 ];
 
 /// Both crawlers at 1 m/s, then driven in opposition, `u1 = −u2 = 1.5 sin(2π·0.1 t)` rad/s²

@@ -41,6 +41,7 @@ pub const FLAVOURS: &[Flavour] = &[Flavour {
     doc: "containers, canals and outlets as data, Torricelli per canal; explicit Euler that never \
           takes more water than a container holds",
     joints: None,
+    engine: analytic::Engine::Formulation,
     build: |p, s| {
         s.validate()?;
         let ThreeTanks { a, g } = ThreeTanks::from_params(p);

@@ -97,6 +97,7 @@ pub const CAR_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "axles' lateral velocity (and the front speed) set by impulses at each step",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<CarRig>(p, s, GripMode::Impulse),
 };
 
@@ -105,6 +106,7 @@ pub const CAR_RAIL: Flavour = Flavour {
     name: "rail",
     doc: "rear axle pin-slotted to a rail, front axle pinned to a rail moving at v",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<CarRig>(p, s, GripMode::Rail),
 };
 
@@ -113,6 +115,7 @@ pub const CAR_TRAILER_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "the car's impulse grip, and the trailer axle's",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<CarTrailerRig>(p, s, GripMode::Impulse),
 };
 
@@ -121,6 +124,7 @@ pub const CAR_TRAILER_RAIL: Flavour = Flavour {
     name: "rail",
     doc: "the car's rails, and a pin-slot rail under the trailer axle",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<CarTrailerRig>(p, s, GripMode::Rail),
 };
 

@@ -56,6 +56,7 @@ pub const CART_POLE_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "carriage on an impulse prismatic joint, tip on an impulse revolute joint (J = 1e-9·mℓ²)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(CartPoleScene::new(p, s, Joints::Impulse)?)),
 };
 
@@ -64,6 +65,7 @@ pub const CART_POLE_MULTIBODY: Flavour = Flavour {
     name: "multibody",
     doc: "ground → carriage (prismatic) → tip (revolute) multibody, damping zeroed",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(CartPoleScene::new(p, s, Joints::Multibody)?)),
 };
 
@@ -72,6 +74,7 @@ pub const KINEMATIC_CARRIAGE: Flavour = Flavour {
     name: "kinematic-carriage",
     doc: "velocity-based kinematic carriage (speed ẋ + a·dt/2 per step), tip on an impulse joint",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(KinematicCartPoleScene::new(p, s)?)),
 };
 
@@ -80,6 +83,7 @@ pub const HIGH_GAIN_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "impulse joints; rail motor closes u = K(a − ẍ) per step: target ẋ₀ + a·dt, damping K/dt",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(HighGainScene::new(p, s, Joints::Impulse, false)?)),
 };
 
@@ -88,6 +92,7 @@ pub const HIGH_GAIN_MULTIBODY: Flavour = Flavour {
     name: "multibody",
     doc: "multibody; rail motor closes u = K(a − ẍ) per step: target ẋ₀ + a·dt, damping K/dt",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| {
         Ok(Box::new(HighGainScene::new(
             p,
@@ -103,6 +108,7 @@ pub const HIGH_GAIN_SAMPLED: Flavour = Flavour {
     name: "sampled",
     doc: "impulse joints; force K(a − ẍ), ẍ from the previous step (diverges for K > M + m·sin²θ)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(HighGainScene::new(p, s, Joints::Impulse, true)?)),
 };
 

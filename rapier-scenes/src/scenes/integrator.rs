@@ -31,6 +31,7 @@ pub const INTEGRATOR_KINEMATIC: Flavour = Flavour {
     name: "kinematic",
     doc: "velocity-based kinematic body, velocity = u (exactly ẋ = u)",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |_, s| Ok(Box::new(IntegratorScene::new(s, Drive::Kinematic)?)),
 };
 
@@ -39,6 +40,7 @@ pub const INTEGRATOR_VELOCITY_MOTOR: Flavour = Flavour {
     name: "velocity-motor",
     doc: "1 kg body on a prismatic joint, velocity motor target u, factor 1000/s",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |_, s| Ok(Box::new(IntegratorScene::new(s, Drive::Motor)?)),
 };
 

@@ -34,6 +34,7 @@ pub const MASS_SPRING_EXPLICIT_FORCES: Flavour = Flavour {
     name: "explicit-forces",
     doc: "two carriages on prismatic joints, springs and friction as user forces held per step",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(MassSpringScene::new(p, s, Realisation::Explicit)?)),
 };
 
@@ -42,6 +43,7 @@ pub const MASS_SPRING_MOTOR_SPRING: Flavour = Flavour {
     name: "motor-spring",
     doc: "springs and friction as joint motors and a spring joint (implicit, per substep)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(MassSpringScene::new(p, s, Realisation::Motor)?)),
 };
 
@@ -50,6 +52,7 @@ pub const MASS_SPRING_LINEAR_DAMPING: Flavour = Flavour {
     name: "linear-damping",
     doc: "springs as user forces, friction as Rapier's linear_damping α/m (v ← v/(1 + dt·c))",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| {
         Ok(Box::new(MassSpringScene::new(
             p,

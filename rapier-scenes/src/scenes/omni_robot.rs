@@ -34,6 +34,7 @@ pub const OMNI_ROBOT_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "wheel drive velocities set by impulses at the start of each step",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<OmniRig>(p, s, GripMode::Impulse),
 };
 
@@ -42,6 +43,7 @@ pub const OMNI_ROBOT_RAIL: Flavour = Flavour {
     name: "rail",
     doc: "each wheel pin-slotted to a kinematic rail moving at r·ω_i·i_i, re-posed each step",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<OmniRig>(p, s, GripMode::Rail),
 };
 
@@ -50,6 +52,7 @@ pub const OMNI_TANK_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "the omni robot (impulse flavour) under the loop ω = (1/r)·A(θ)·(v cos θ, v sin θ, u1)",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<OmniTankRig>(p, s, GripMode::Impulse),
 };
 
@@ -58,6 +61,7 @@ pub const OMNI_TANK_RAIL: Flavour = Flavour {
     name: "rail",
     doc: "the omni robot (rail flavour) under the loop ω = (1/r)·A(θ)·(v cos θ, v sin θ, u1)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<OmniTankRig>(p, s, GripMode::Rail),
 };
 

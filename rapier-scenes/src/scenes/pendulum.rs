@@ -45,6 +45,7 @@ pub const PENDULUM_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "bob held by an impulse revolute joint (maximal coordinates, J = 1e-9·mℓ²)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Impulse)?)),
 };
 
@@ -53,6 +54,7 @@ pub const PENDULUM_MULTIBODY: Flavour = Flavour {
     name: "multibody",
     doc: "bob as a multibody link (reduced coordinates, damping zeroed)",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(PendulumScene::new(p, s, Joints::Multibody)?)),
 };
 
@@ -61,6 +63,7 @@ pub const HAMILTON_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "the pendulum's impulse scene through p = mℓ²q̇",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s, Joints::Impulse)?)),
 };
 
@@ -69,6 +72,7 @@ pub const HAMILTON_MULTIBODY: Flavour = Flavour {
     name: "multibody",
     doc: "the pendulum's multibody scene through p = mℓ²q̇",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| {
         Ok(Box::new(HamiltonPendulumScene::new(
             p,

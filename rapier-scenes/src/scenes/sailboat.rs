@@ -50,6 +50,7 @@ pub const SAILBOAT_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "keel: lateral velocity (relative to the drift) cancelled by impulses each step",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<SailboatRig>(p, s, GripMode::Impulse),
 };
 
@@ -58,6 +59,7 @@ pub const SAILBOAT_RAIL: Flavour = Flavour {
     name: "rail",
     doc: "keel: G pin-slotted to a rail drifting at (0, −βV), re-posed each step",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<SailboatRig>(p, s, GripMode::Rail),
 };
 

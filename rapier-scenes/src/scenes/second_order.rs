@@ -34,6 +34,7 @@ pub const SECOND_ORDER_EXPLICIT_FORCES: Flavour = Flavour {
     name: "explicit-forces",
     doc: "unit mass on a prismatic joint, spring and damper as user forces held per step",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Explicit)?)),
 };
 
@@ -42,6 +43,7 @@ pub const SECOND_ORDER_MOTOR_SPRING: Flavour = Flavour {
     name: "motor-spring",
     doc: "spring and damper as the prismatic joint's position motor (implicit, per substep)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Motor)?)),
 };
 
@@ -50,6 +52,7 @@ pub const SECOND_ORDER_MULTIBODY_SPRING: Flavour = Flavour {
     name: "multibody-spring",
     doc: "multibody link with the joint's passive spring and DoF damping (backward Euler)",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(SecondOrderScene::new(p, s, Spring::Multibody)?)),
 };
 

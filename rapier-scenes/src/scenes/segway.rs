@@ -49,6 +49,7 @@ pub const SEGWAY_CONTACT: Flavour = Flavour {
     name: "contact",
     doc: "disk collider on a ground collider, friction 1 (rolling from friction), body on an impulse pin",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(SegwayScene::new(p, s, Joints::Impulse)?)),
 };
 
@@ -57,6 +58,7 @@ pub const SEGWAY_COUPLED: Flavour = Flavour {
     name: "coupled",
     doc: "multibody slider → wheel, body; no-slip x_A = −aα as a DoF coupling",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(SegwayScene::new(p, s, Joints::Multibody)?)),
 };
 

@@ -39,6 +39,7 @@ pub const POSITION_MOTOR: Flavour = Flavour {
     name: "motor",
     doc: "revolute joint motor: target angle w, stiffness k, damping α (force-based, implicit)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Position)?)),
 };
 
@@ -47,6 +48,7 @@ pub const VELOCITY_MOTOR: Flavour = Flavour {
     name: "motor",
     doc: "revolute joint motor: target speed kw/(k + α), damping k + α (force-based, implicit)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Velocity)?)),
 };
 
@@ -55,6 +57,7 @@ pub const ACCELERATION_MOTOR: Flavour = Flavour {
     name: "motor",
     doc: "revolute joint motor closing u = k(w − ẍ) over each step: target ẋ₀ + w·dt, damping k/dt",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::Acceleration)?)),
 };
 
@@ -63,6 +66,7 @@ pub const ACCELERATION_SAMPLED: Flavour = Flavour {
     name: "sampled",
     doc: "torque u = k(w − ẍ) with ẍ from the previous step's velocity change (diverges for k > J)",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| Ok(Box::new(ServoScene::new(p, s, Loop::SampledAcceleration)?)),
 };
 

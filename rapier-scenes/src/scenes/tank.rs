@@ -35,6 +35,7 @@ pub const TANK_IMPULSE: Flavour = Flavour {
     name: "impulse",
     doc: "crawlers' lateral velocity cancelled by impulses at the start of each step",
     joints: None,
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<TankRig>(p, s, GripMode::Impulse),
 };
 
@@ -43,6 +44,7 @@ pub const TANK_RAIL: Flavour = Flavour {
     name: "rail",
     doc: "each crawler pin-slotted to a rail along its heading, re-posed each step",
     joints: Some(Joints::Impulse),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene::<TankRig>(p, s, GripMode::Rail),
 };
 
