@@ -14,8 +14,8 @@
 //! (any value: its rotation is locked). The rotor may turn fast (the DC motor's no-load speed
 //! 200 rad/s at 60 Hz is 3.3 rad per step, past Box2D's 0.25π cap).
 
-use analytic::cosim::{CoSimulated, Dof, exchange};
 use analytic::Clock;
+use analytic::cosim::{CoSimulated, Dof, exchange};
 use analytic::stepper::check_reached;
 use analytic::{AuditFlag, EngineSettings, Flavour, Params, SceneError, StepError, Stepper};
 use nalgebra::SVector;

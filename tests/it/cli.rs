@@ -133,7 +133,14 @@ fn a_failed_write_exits_3_and_a_refused_path_exits_2() {
     let full = std::fs::metadata("/dev/full").expect("/dev/full exists");
     assert!(full.file_type().is_char_device(), "/dev/full was replaced");
     let dir = std::env::temp_dir();
-    let out = xval(&["run", "pendulum", "--t-end", "1", "--csv", dir.to_str().unwrap()]);
+    let out = xval(&[
+        "run",
+        "pendulum",
+        "--t-end",
+        "1",
+        "--csv",
+        dir.to_str().unwrap(),
+    ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("it is a directory"), "{stderr}");

@@ -240,3 +240,33 @@ pub const COMPONENT_FACTS: &[ComponentFact] = &[
               (`xval run sailboat --flavour rail --json`, `agreement.field_medians`)",
     },
 ];
+
+/// The `f32` floor of an engine that rounds its state to `f32` each substep (Box2D v3, even in
+/// double precision: velocities, rotations, masses, forces and dt are `f32`; only positions are
+/// `f64`), as a fraction of `max(1, |x_i|)` per substep: a few ulps, `8·2⁻²⁴` (issue 15's
+/// probe: a constant force over 10 s rounds the velocity off by 3.5e-5 relative at 1 substep,
+/// 1.6e-4 at 8, i.e. 5.8e-8 and 3.3e-8 relative per step per substep at 1/60 s).
+///
+/// One step from `x₀` carries `substeps` such roundings, so the one-step field
+/// `(x₁ − x₀)/dt − f(x₀, u)` cannot fall below [`f32_field_floor`], which *grows* as dt
+/// falls, and a trajectory over `k` steps not below [`f32_trajectory_floor`]. A Box2D
+/// flavour's floor at or below these is explained: `f32` state.
+pub const F32_PER_SUBSTEP: f64 = 8.0 / 16_777_216.0;
+
+/// The `f32` floor of a one-step field at step `dt` with `substeps`, for a component of size
+/// `size` (`max(1, |x_i|)` over the samples), per second of its unit.
+pub fn f32_field_floor(size: f64, substeps: usize, dt: f64) -> f64 {
+    F32_PER_SUBSTEP * size * substeps as f64 / dt
+}
+
+/// The `f32` floor of a trajectory of `steps` steps with `substeps`, for a component of size
+/// `size`, in its unit.
+pub fn f32_trajectory_floor(size: f64, substeps: usize, steps: u64) -> f64 {
+    F32_PER_SUBSTEP * size * (substeps as u64 * steps) as f64
+}
+
+/// Why a floor under [`f32_field_floor`] or [`f32_trajectory_floor`] is explained.
+pub const F32_WHY: &str = "Box2D keeps velocities, rotations, masses, forces and dt in f32 \
+    even in double precision: each substep rounds the state by up to 8·2⁻²⁴·|x| (a few f32 \
+    ulps), so the one-step field cannot fall below 8·2⁻²⁴·|x|·substeps/dt and grows as dt \
+    falls (facts::F32_PER_SUBSTEP)";

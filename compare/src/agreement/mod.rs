@@ -330,7 +330,17 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
     };
     let mut explained = Vec::new();
     let field_medians = component_medians(&field);
-    let floors = field_floors(r, &field, &field_medians, &points);
+    let f32_state = flavour.engine == analytic::Engine::Box2d;
+    let (floors, f32_field) = field_floors(r, &field, &field_medians, &points, f32_state);
+    if !f32_field.is_empty() {
+        explained.push(format!(
+            "{} / {} ({}): {}",
+            info.id,
+            flavour.name,
+            f32_field.join(", "),
+            facts::F32_WHY
+        ));
+    }
     match fact.map(|f| f.explains) {
         Some(Explains::EngineState) if !floors.is_empty() => {
             explained.push(format!(
@@ -363,7 +373,16 @@ pub fn assess(r: &Resolved, flavour: &Flavour) -> Agreement {
             return a;
         }
     };
-    let floors = trajectory_floors(r, &trajectory);
+    let (floors, f32_trajectory) = trajectory_floors(r, &trajectory, f32_state);
+    if !f32_trajectory.is_empty() {
+        explained.push(format!(
+            "{} / {} (trajectory: {}): {}",
+            info.id,
+            flavour.name,
+            f32_trajectory.join(", "),
+            facts::F32_WHY
+        ));
+    }
     let named = component.filter(|t| names(&floors, t.trajectory));
     if fact.is_some_and(|f| f.trajectory) && !floors.is_empty() {
         explained.push(format!(
@@ -407,16 +426,19 @@ fn component_medians(field: &LocalFlavour) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The components whose field error does not fall with dt, as findings.
+/// The components whose field error does not fall with dt, as findings, and the components
+/// whose floor is the f32 floor of an `f32_state` engine ([`facts::f32_field_floor`]).
 fn field_floors(
     r: &Resolved,
     field: &LocalFlavour,
     medians: &[Vec<f64>],
     points: &[Point],
-) -> Vec<Finding> {
+    f32_state: bool,
+) -> (Vec<Finding>, Vec<String>) {
     let info = r.model.info();
     let dts: Vec<f64> = field.steps.iter().map(|s| s.dt).collect();
     let mut out = Vec::new();
+    let mut f32_floors = Vec::new();
     for (i, m) in medians.iter().enumerate() {
         let size = points.iter().fold(1.0f64, |a, (x, _)| a.max(x[i].abs()));
         let finest = m[m.len() - 1];
@@ -429,6 +451,15 @@ fn field_floors(
         // Between the two finest steps: a ladder that starts pre-asymptotic (the error rising
         // from dt to dt/4) still converges if it falls at its fine end.
         if fine_slope.is_some_and(|s| s > FIELD_SLOPE) {
+            continue;
+        }
+        let f32_floor = facts::f32_field_floor(size, r.engine.substeps, dts[dts.len() - 1]);
+        if f32_state && finest <= f32_floor {
+            f32_floors.push(format!(
+                "{} {finest:.2e} ≤ f32 floor {f32_floor:.2e} {}",
+                info.states[i].name,
+                per_second(info.states[i].unit)
+            ));
             continue;
         }
         let var = &info.states[i];
@@ -453,7 +484,7 @@ fn field_floors(
             ),
         });
     }
-    out
+    (out, f32_floors)
 }
 
 /// The trajectory error per component over the first [`trajectory_ticks`] ticks at each step
@@ -522,14 +553,29 @@ fn ladder(r: &Resolved, flavour: &Flavour) -> Result<Ladder, String> {
     })
 }
 
-/// The components whose trajectory error stops falling, as findings.
-fn trajectory_floors(r: &Resolved, l: &Ladder) -> Vec<Finding> {
+/// The components whose trajectory error stops falling, as findings, and those whose floor is
+/// the f32 floor of an `f32_state` engine ([`facts::f32_trajectory_floor`]).
+fn trajectory_floors(r: &Resolved, l: &Ladder, f32_state: bool) -> (Vec<Finding>, Vec<String>) {
     let info = r.model.info();
-    l.slopes
+    let finest = l.dts[l.dts.len() - 1];
+    let steps = (l.ticks as f64 * l.dts[0] / finest).round() as u64;
+    let mut f32_floors = Vec::new();
+    let findings = l
+        .slopes
         .iter()
         .enumerate()
         .filter_map(|(i, s)| {
             let s = (*s)?;
+            let e = l.errors[i][l.errors[i].len() - 1];
+            let size = r.initial_state[i].abs().max(1.0);
+            let floor = facts::f32_trajectory_floor(size, r.engine.substeps, steps);
+            if f32_state && s <= TRAJECTORY_SLOPE && e <= floor {
+                f32_floors.push(format!(
+                    "{} {e:.2e} ≤ f32 floor {floor:.2e} {}",
+                    info.states[i].name, info.states[i].unit
+                ));
+                return None;
+            }
             (s <= TRAJECTORY_SLOPE).then(|| {
                 let var = &info.states[i];
                 let e = &l.errors[i];
@@ -558,7 +604,8 @@ fn trajectory_floors(r: &Resolved, l: &Ladder) -> Vec<Finding> {
                 }
             })
         })
-        .collect()
+        .collect();
+    (findings, f32_floors)
 }
 
 /// A discrete system: the engine's one-tick map against the model's at every state along
