@@ -291,7 +291,12 @@ mod tests {
         ]))
         .unwrap();
         let report = bench(&plan, BenchSpec { repeat: 3 }, &()).unwrap();
-        assert_eq!(report.rows.len(), 4);
+        // One row per flavour of each (Box2D's too, with the `box2d` feature).
+        let flavours: usize = ["pendulum", "dc-motor"]
+            .iter()
+            .map(|id| crate::registry::find(id).unwrap().flavours.len())
+            .sum();
+        assert_eq!(report.rows.len(), flavours);
         for r in &report.rows {
             let t = r.timings;
             // The parts are those of one run: together they never exceed its total.
