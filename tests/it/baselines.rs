@@ -30,7 +30,11 @@ fn every_system_scenario_and_flavour_has_a_baseline_within_its_bands() {
 fn a_missing_baseline_fails() {
     let empty = std::env::temp_dir().join(format!("xval-no-baselines-{}", std::process::id()));
     let checks = baseline::check(&empty, Some("hamilton-pendulum")).unwrap();
-    assert_eq!(checks.len(), 2);
+    let flavours = compare::registry::find("hamilton-pendulum")
+        .unwrap()
+        .flavours
+        .len();
+    assert_eq!(checks.len(), flavours);
     assert!(checks.iter().all(|c| c.status == FileStatus::Missing));
 }
 

@@ -16,8 +16,16 @@ fn list_json_names_every_system_in_book_order() {
     assert_eq!(pendulum["params"]["g"], 9.81);
     assert_eq!(
         pendulum["flavours"],
-        serde_json::json!(["impulse", "multibody"])
+        if cfg!(feature = "box2d") {
+            serde_json::json!(["impulse", "multibody", "box2d"])
+        } else {
+            serde_json::json!(["impulse", "multibody"])
+        }
     );
+    assert_eq!(pendulum["engines"]["multibody"], "rapier");
+    if cfg!(feature = "box2d") {
+        assert_eq!(pendulum["engines"]["box2d"], "box2d");
+    }
 }
 
 #[test]

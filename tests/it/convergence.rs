@@ -91,8 +91,9 @@ fn sweep_json_reports_orders_and_the_trust_horizon() {
     assert!((rk4["fit"]["slope"].as_f64().unwrap() - 4.0).abs() < 0.2);
     assert!(rk4["fit"]["r2"].as_f64().unwrap() > 0.99);
     assert!(v["trust"]["lambda"].as_f64().is_some());
-    // 4 steps × (2 flavours + 4 harness methods).
-    assert_eq!(v["points"].as_array().unwrap().len(), 24);
+    // 4 steps × (the flavours + 4 harness methods).
+    let flavours = compare::registry::find("pendulum").unwrap().flavours.len();
+    assert_eq!(v["points"].as_array().unwrap().len(), 4 * (flavours + 4));
 }
 
 #[test]

@@ -47,7 +47,12 @@ fn check_scene_is_lockstep<T: CoSimulated<N, M>, const N: usize, const M: usize>
     let system = compare::registry::find(id).unwrap();
     let params = Params::defaults(system.model.info);
     for &(dt, substeps) in settings {
-        for flavour in system.flavours {
+        // Rapier's: the Box2D lockstep scenes hold to f32 (box2d-scenes' lockstep tests).
+        for flavour in system
+            .flavours
+            .iter()
+            .filter(|f| f.engine == analytic::Engine::Rapier)
+        {
             let settings = rapier_scenes::EngineSettings {
                 dt,
                 substeps,

@@ -44,6 +44,11 @@ fn fields_that_do_not_tend_to_f(
         }
         let report = local(&resolved, &spec).unwrap();
         for f in &report.flavours {
+            // Box2D's one-step field has the f32 floor, which grows as dt falls: the agreement
+            // verdict explains it (`facts::F32_PER_SUBSTEP`); this test is for the f64 engines.
+            if f.flavour == "box2d" {
+                continue;
+            }
             let known = facts::find(system.id(), f.flavour);
             match known {
                 None if !f.tends_to_f => {

@@ -24,7 +24,12 @@ fn state_scene_state_round_trips_to_1e_12() {
     for system in SYSTEMS {
         let scenario = (system.default_scenario)();
         let resolved = scenario.resolve().unwrap();
-        for flavour in system.flavours {
+        // Box2D's state is f32: its own bound is box2d_scenes::world::ROUND_TRIP, tested there.
+        for flavour in system
+            .flavours
+            .iter()
+            .filter(|f| f.engine != analytic::Engine::Box2d)
+        {
             // The default scenario's settings: a discrete system's tick is one event (dt = 1).
             let mut scene: Box<dyn Stepper> =
                 (flavour.build)(&resolved.params, &resolved.engine).unwrap();

@@ -76,7 +76,9 @@ fn the_front_keeps_only_undominated_settings() {
         "--json",
     ]);
     let points = v["points"].as_array().unwrap();
-    assert_eq!(points.len(), 2 * 2 * 2 * 2);
+    // dt × substeps × the pendulum's flavours × 2 (the grid's other axis).
+    let flavours = compare::registry::find("pendulum").unwrap().flavours.len();
+    assert_eq!(points.len(), 2 * 2 * flavours * 2);
     let front: Vec<&serde_json::Value> = points.iter().filter(|p| p["pareto"] == true).collect();
     assert!(!front.is_empty());
     for p in &front {
