@@ -22,6 +22,7 @@
 
 pub mod checks;
 pub mod cosim;
+pub mod engine;
 pub mod erased;
 pub mod error;
 pub mod evaluate;
@@ -38,6 +39,7 @@ pub mod signal;
 pub mod stepper;
 pub mod systems;
 
+pub use engine::{Build, Engine, EngineSettings, Flavour, Joints, SceneError};
 pub use erased::{DynModel, Erased, ModelSpec};
 pub use error::{ModelError, StepError};
 pub use evaluate::{Evaluation, evaluate};

@@ -87,6 +87,7 @@ impl Grid {
                                     substeps,
                                     stabilization_iterations,
                                     pgs_iterations,
+                                    ..Default::default()
                                 },
                             ));
                         }

@@ -53,6 +53,7 @@ impl FrontPoint {
             substeps: self.substeps,
             stabilization_iterations: self.stabilization_iterations,
             pgs_iterations: self.pgs_iterations,
+            ..Default::default()
         }
     }
 }

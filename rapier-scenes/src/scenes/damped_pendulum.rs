@@ -37,6 +37,7 @@ pub const DAMPED_PENDULUM_JOINT_DAMPING: Flavour = Flavour {
     name: "joint-damping",
     doc: "bob as a multibody link whose DoF damping is b (implicit −b·q̇ on the joint)",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene(p, s, Pivot::JointDamping),
 };
 
@@ -45,5 +46,6 @@ pub const DAMPED_PENDULUM_EXPLICIT_TORQUE: Flavour = Flavour {
     name: "explicit-torque",
     doc: "bob as an undamped multibody link; torque −b·q̇ from the step's start held over it",
     joints: Some(Joints::Multibody),
+    engine: analytic::Engine::Rapier,
     build: |p, s| scene(p, s, Pivot::Torque),
 };
