@@ -15,13 +15,14 @@ pub enum Verdict {
     Diverged,
 }
 
-impl Verdict {
-    /// `pass`, `fail` or `diverged`.
-    pub fn word(self) -> &'static str {
-        match self {
+/// `pass`, `fail` or `diverged`: the word every report prints, and the CSS class of the
+/// HTML report's cell.
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
             Verdict::Pass => "pass",
             Verdict::Fail => "fail",
             Verdict::Diverged => "diverged",
-        }
+        })
     }
 }

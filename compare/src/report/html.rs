@@ -16,7 +16,6 @@ use crate::plot::{Chart, Mark};
 use crate::run::{RunReport, Trajectory};
 use crate::sweep::{SideKind, SweepReport};
 use crate::text::sci;
-use crate::verdict::Verdict;
 
 /// Plot size in px.
 const W: u32 = 440;
@@ -118,19 +117,11 @@ const SELF_CHECK: &str = r#"<script>
 "#;
 
 fn verdict_cell(r: &RunReport) -> String {
-    let (class, word) = match r.verdict {
-        Verdict::Pass => ("pass", "pass".to_string()),
-        Verdict::Fail => ("fail", "fail".to_string()),
-        Verdict::Diverged => (
-            "diverged",
-            r.divergence
-                .as_ref()
-                .map_or("diverged (a non-finite metric)".to_string(), |d| {
-                    format!("diverged ({} at {})", d.side, d.when())
-                }),
-        ),
-    };
-    format!("<td class=\"{class}\">{}</td>", escape(&word))
+    format!(
+        "<td class=\"{}\">{}</td>",
+        r.verdict,
+        escape(&r.verdict_words())
+    )
 }
 
 fn num(v: Option<f64>) -> String {
@@ -177,8 +168,8 @@ fn overview(h: &mut String, report: &Report) {
             verdict_cell(r),
             escape(&worst),
             escape(&tolerance),
-            r.band_verdict.word(),
-            r.band_verdict.word(),
+            r.band_verdict,
+            r.band_verdict,
             num(r.metrics.engine.energy_drift.map(|d| d.max)),
             num(r.metrics.engine.constraint_residual_max),
             order,
@@ -350,16 +341,8 @@ fn run_section(h: &mut String, r: &RunReport) {
         s.substeps,
         s.stabilization_iterations,
         s.ticks,
-        match r.verdict {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "fail",
-            Verdict::Diverged => "diverged",
-        },
-        match r.verdict {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "fail",
-            Verdict::Diverged => "diverged",
-        },
+        r.verdict,
+        r.verdict,
         r.divergence
             .as_ref()
             .map_or(String::new(), |d| escape(&format!(

@@ -23,14 +23,6 @@ pub(super) const HEADER: [&str; 11] = [
     "µs/step",
 ];
 
-fn verdict_word(r: &RunReport) -> String {
-    match (r.verdict, &r.divergence) {
-        (Verdict::Diverged, Some(d)) => format!("diverged ({} at {})", d.side, d.when()),
-        (Verdict::Diverged, None) => "diverged (a non-finite metric)".to_string(),
-        (v, _) => v.word().to_string(),
-    }
-}
-
 /// The component whose error is the largest fraction of its tolerance, as `name: error unit /
 /// scale unit (from) = x %`, and its tolerance with its unit.
 pub fn worst_component(a: &crate::accuracy::Accuracy) -> (String, String) {
@@ -75,10 +67,10 @@ pub(super) fn row(r: &RunReport) -> Vec<String> {
         r.exercise.to_string(),
         r.scenario.flavour.to_string(),
         agreement_cell(r),
-        verdict_word(r),
+        r.verdict_words(),
         worst,
         tolerance,
-        r.band_verdict.word().to_string(),
+        r.band_verdict.to_string(),
         sci(r.metrics.engine.energy_drift.map(|d| d.max)),
         sci(r.metrics.engine.constraint_residual_max),
         format!("{:.2}", r.timings.engine_us_per_step),

@@ -19,6 +19,16 @@ pub(crate) fn count(n: u64, noun: &str) -> String {
 }
 
 impl RunReport {
+    /// The verdict in words, with where a divergence happened: `pass`, `fail`,
+    /// `diverged (engine at t = 3.210 s)`.
+    pub fn verdict_words(&self) -> String {
+        match (self.verdict, &self.divergence) {
+            (Verdict::Diverged, Some(d)) => format!("diverged ({} at {})", d.side, d.when()),
+            (Verdict::Diverged, None) => "diverged (a non-finite metric)".to_string(),
+            (v, _) => v.to_string(),
+        }
+    }
+
     /// The text `xval run` prints: the echo of the scenario, the error table, drifts, trust
     /// horizon, audit, timings, the agreement and the accuracy verdict.
     pub fn text(&self) -> String {
@@ -155,7 +165,7 @@ impl RunReport {
         out.push_str(&accuracy_table(&r.accuracy));
         let band = match (r.band_verdict, r.band_failures.is_empty()) {
             (Verdict::Fail, false) => format!("fail: {}", r.band_failures.join("; ")),
-            (v, _) => v.word().to_string(),
+            (v, _) => v.to_string(),
         };
         out.push_str(&format!(
             "band verdict (regression band, tolerances.state = {} SI): {band}\n",
@@ -165,7 +175,7 @@ impl RunReport {
         let verdict = match (a.verdict, &a.reason) {
             (Verdict::Diverged, Some(reason)) => format!("diverged: {reason}"),
             (Verdict::Fail, _) => format!("fail: {}", a.failures.join("; ")),
-            (v, _) => v.word().to_string(),
+            (v, _) => v.to_string(),
         };
         out.push_str(&format!("verdict (accuracy): {verdict}\n"));
         out
