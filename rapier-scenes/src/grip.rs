@@ -45,13 +45,17 @@ pub enum GripMode {
     /// A kinematic rail per contact, re-posed each step, jointed to the body.
     Rail,
     /// A high-gain velocity servo force, `gain` in 1/s.
-    Servo { gain: f64 },
+    Servo {
+        /// The servo's gain `K`, 1/s: the force is `gain·m_eff·(speed − v·n)`.
+        gain: f64,
+    },
 }
 
 /// A body point whose velocity is prescribed along `normal` (and, with `tangent_speed`, along
 /// the [`Contact::tangent`] as well).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
+    /// The body the point belongs to.
     pub body: RigidBodyHandle,
     /// The point, in the body's frame.
     pub local_point: Vector,
@@ -102,14 +106,20 @@ pub enum Link {
     /// `b`'s point `local_b` (in `b`'s frame) moves with the coincident point of `a` (a
     /// revolute joint: the steering pivot, a hitch, a mast).
     Pin {
+        /// The body that carries the pivot.
         a: RigidBodyHandle,
+        /// The body pinned to it.
         b: RigidBodyHandle,
+        /// The pivot, in `b`'s frame.
         local_b: Vector,
     },
     /// `ω_b − ω_a = rate` (a joint motor turning at a commanded rate).
     Rate {
+        /// The body the motor turns against.
         a: RigidBodyHandle,
+        /// The body the motor turns.
         b: RigidBodyHandle,
+        /// The commanded relative angular rate `ω_b − ω_a`, rad/s.
         rate: f64,
     },
 }

@@ -1,6 +1,9 @@
 //! Evaluating a file's `f` allocates nothing (issue 14: parse once, evaluate without
 //! allocating): a counting global allocator around 10⁴ evaluations.
 
+// A `GlobalAlloc` is `unsafe` by its contract: the one place the sysfile package allows it.
+#![allow(unsafe_code)]
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -170,7 +170,7 @@ fn joint_drift(
 }
 
 impl CartPoleScene {
-    pub fn new(
+    pub(crate) fn new(
         params: &Params,
         settings: &EngineSettings,
         joints: Joints,
@@ -348,7 +348,7 @@ pub struct HighGainScene {
 }
 
 impl HighGainScene {
-    pub fn new(
+    pub(crate) fn new(
         params: &Params,
         settings: &EngineSettings,
         joints: Joints,
@@ -428,7 +428,7 @@ pub struct KinematicCartPoleScene {
 const KINEMATIC_TIP_MASS: f64 = 1.0;
 
 impl KinematicCartPoleScene {
-    pub fn new(params: &Params, settings: &EngineSettings) -> Result<Self, SceneError> {
+    pub(crate) fn new(params: &Params, settings: &EngineSettings) -> Result<Self, SceneError> {
         settings.validate()?;
         let mut scene = KinematicCartPoleScene {
             model: CartPoleKinematic {

@@ -64,7 +64,7 @@ pub const MASS_SPRING_LINEAR_DAMPING: Flavour = Flavour {
 
 /// How springs and friction are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Realisation {
+pub(crate) enum Realisation {
     Explicit,
     Motor,
     LinearDamping,
@@ -82,7 +82,7 @@ pub struct MassSpringScene {
 }
 
 impl MassSpringScene {
-    pub fn new(
+    pub(crate) fn new(
         params: &Params,
         settings: &EngineSettings,
         realisation: Realisation,

@@ -283,7 +283,7 @@ pub struct HamiltonPendulumScene {
 }
 
 impl HamiltonPendulumScene {
-    pub fn new(
+    pub(crate) fn new(
         params: &Params,
         settings: &EngineSettings,
         joints: Joints,

@@ -97,7 +97,7 @@ pub struct SecondOrderScene {
 }
 
 impl SecondOrderScene {
-    pub fn new(
+    pub(crate) fn new(
         params: &Params,
         settings: &EngineSettings,
         spring: Spring,

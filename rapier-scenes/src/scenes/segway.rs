@@ -87,7 +87,7 @@ pub struct SegwayScene {
 }
 
 impl SegwayScene {
-    pub fn new(
+    pub(crate) fn new(
         params: &Params,
         settings: &EngineSettings,
         joints: Joints,

@@ -72,7 +72,7 @@ pub const ACCELERATION_SAMPLED: Flavour = Flavour {
 
 /// Which servo, and how its loop is closed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Loop {
+pub(crate) enum Loop {
     Position,
     Velocity,
     Acceleration,
@@ -96,7 +96,11 @@ pub struct ServoScene {
 }
 
 impl ServoScene {
-    pub fn new(params: &Params, settings: &EngineSettings, kind: Loop) -> Result<Self, SceneError> {
+    pub(crate) fn new(
+        params: &Params,
+        settings: &EngineSettings,
+        kind: Loop,
+    ) -> Result<Self, SceneError> {
         settings.validate()?;
         let mut scene = ServoScene {
             servo: Servo::from_params(params, 0),
