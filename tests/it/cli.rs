@@ -599,6 +599,57 @@ const BAD_INPUT: &[(&str, &[&str], &[&str])] = &[
         &["report", "--scenarios", "examples/pendulum.toml"],
         &["pendulum.toml", "directory"],
     ),
+    // System files (`xval check`, issue 14 §5): one line `file:line:column: message` each.
+    (
+        "system file: unknown symbol",
+        &["check", "tests/bad/systems/unknown-symbol.toml"],
+        &[
+            "unknown-symbol.toml:14:24:",
+            "unknown symbol 'L'",
+            "did you mean 'l'",
+        ],
+    ),
+    (
+        "system file: f with the wrong number of entries",
+        &["check", "tests/bad/systems/f-count.toml"],
+        &["f-count.toml:14:5:", "model.f has 1 entry; expected 2"],
+    ),
+    (
+        "system file: duplicate name",
+        &["check", "tests/bad/systems/duplicate-state.toml"],
+        &[
+            "duplicate-state.toml:3:16:",
+            "state 'q'",
+            "already declared",
+        ],
+    ),
+    (
+        "system file: non-finite f at x0",
+        &["check", "tests/bad/systems/non-finite.toml"],
+        &["non-finite.toml:14:15:", "-inf at the initial state"],
+    ),
+    (
+        "system file: division by zero at x0",
+        &["check", "tests/bad/systems/division-by-zero.toml"],
+        &[
+            "division-by-zero.toml:14:36:",
+            "division by zero at the initial state",
+        ],
+    ),
+    (
+        "system file: expression too long",
+        &["check", "tests/bad/systems/too-long.toml"],
+        &["too-long.toml:14:15:", "4199 bytes long; the limit is 4000"],
+    ),
+    (
+        "system file: a mechanism section",
+        &["check", "tests/bad/systems/mechanism.toml"],
+        &[
+            "mechanism.toml:16:1:",
+            "[[body]]",
+            "not in this version yet",
+        ],
+    ),
     // Output.
     (
         "--out cannot be written",
