@@ -365,6 +365,14 @@ impl World {
         (f64::from(v.x), f64::from(v.y))
     }
 
+    /// Where body `b` is from body `a` and how fast that changes: `(r_b − r_a, v_b − v_a)` — a
+    /// rod's direction and rate from its two ends.
+    pub fn relative(&self, a: Body, b: Body) -> ((f64, f64), (f64, f64)) {
+        let (ra, rb) = (self.position(a), self.position(b));
+        let (va, vb) = (self.velocity(a), self.velocity(b));
+        ((rb.0 - ra.0, rb.1 - ra.1), (vb.0 - va.0, vb.1 - va.1))
+    }
+
     /// Angular velocity, rad/s (`f32` inside Box2D).
     pub fn angular_velocity(&self, b: Body) -> f64 {
         // SAFETY: live body of this world.

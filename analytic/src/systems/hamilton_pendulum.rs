@@ -18,9 +18,11 @@ type Vector0 = SVector<f64, 0>;
 
 use crate::erased::ModelSpec;
 use crate::error::ModelError;
+use crate::error::StepError;
 use crate::info::{Kind, ModelInfo, Var, VariantSpec};
 use crate::model::Model;
 use crate::params::Params;
+use crate::stepper::{AuditFlag, Stepper};
 use crate::systems::pendulum::{PENDULUM_PARAMS, Pendulum};
 
 /// The registered model.
@@ -82,6 +84,62 @@ impl Model<2, 0> for HamiltonPendulum {
 
     fn energy_scale(&self) -> f64 {
         self.0.energy_unit()
+    }
+}
+
+/// A pendulum formulation in `(q, q̇)` seen in the Hamiltonian pendulum's state `(q, p)`,
+/// `p = mℓ²·q̇` (exercise 1.8): how every engine's Hamiltonian flavour reuses its pendulum
+/// scene. Free: the input `u` is not the Hamiltonian pendulum's.
+pub struct ThroughMomentum<S> {
+    model: HamiltonPendulum,
+    inner: S,
+}
+
+impl<S: Stepper> ThroughMomentum<S> {
+    /// `inner`, a pendulum formulation with `params`, read through `p = mℓ²·q̇`.
+    pub fn new(params: &Params, inner: S) -> Self {
+        ThroughMomentum {
+            model: HamiltonPendulum(Pendulum::from_params(params)),
+            inner,
+        }
+    }
+}
+
+impl<S: Stepper> Stepper for ThroughMomentum<S> {
+    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
+        self.inner
+            .reset(t, &[x[0], self.model.angular_velocity(x[1])])
+    }
+
+    fn step(&mut self, _u: &[f64]) -> Result<(), StepError> {
+        self.inner.step(&[0.0])
+    }
+
+    fn state(&self, x: &mut [f64]) {
+        let mut inner = [0.0; 2];
+        self.inner.state(&mut inner);
+        x[0] = inner[0];
+        x[1] = self.model.momentum(inner[1]);
+    }
+
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    fn dt(&self) -> f64 {
+        self.inner.dt()
+    }
+
+    fn constraint_residual(&self) -> Option<f64> {
+        self.inner.constraint_residual()
+    }
+
+    fn residual_unit(&self) -> &'static str {
+        self.inner.residual_unit()
+    }
+
+    fn audit(&self) -> Vec<AuditFlag> {
+        self.inner.audit()
     }
 }
 

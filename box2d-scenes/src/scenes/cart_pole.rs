@@ -113,15 +113,7 @@ impl CartPoleScene {
 
     /// The rod `B − A` and its rate `v_B − v_A`.
     fn rod(&self) -> ((f64, f64), (f64, f64)) {
-        let (a, b) = (
-            self.world.position(self.carriage),
-            self.world.position(self.tip),
-        );
-        let (va, vb) = (
-            self.world.velocity(self.carriage),
-            self.world.velocity(self.tip),
-        );
-        ((b.0 - a.0, b.1 - a.1), (vb.0 - va.0, vb.1 - va.1))
+        self.world.relative(self.carriage, self.tip)
     }
 }
 
@@ -257,15 +249,7 @@ impl KinematicCartPoleScene {
 
     /// The rod `B − A` and its rate `v_B − v_A`.
     fn rod(&self) -> ((f64, f64), (f64, f64)) {
-        let (a, b) = (
-            self.world.position(self.carriage),
-            self.world.position(self.tip),
-        );
-        let (va, vb) = (
-            self.world.velocity(self.carriage),
-            self.world.velocity(self.tip),
-        );
-        ((b.0 - a.0, b.1 - a.1), (vb.0 - va.0, vb.1 - va.1))
+        self.world.relative(self.carriage, self.tip)
     }
 }
 

@@ -17,7 +17,7 @@
 
 use analytic::Clock;
 use analytic::engine::UnwrappedAngle;
-use analytic::systems::{hamilton_pendulum::HamiltonPendulum, pendulum::Pendulum};
+use analytic::systems::{hamilton_pendulum::ThroughMomentum, pendulum::Pendulum};
 use analytic::{AuditFlag, EngineSettings, Flavour, Params, SceneError, StepError, Stepper};
 
 use crate::audit::Audit;
@@ -41,7 +41,7 @@ pub const HAMILTON: Flavour = Flavour {
     doc: "the pendulum's Box2D scene through p = mℓ²q̇",
     joints: None,
     engine: analytic::Engine::Box2d,
-    build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s)?)),
+    build: |p, s| Ok(Box::new(hamilton_scene(p, s)?)),
 };
 
 /// The pendulum of exercise 1.4 in Box2D, state `(q, q̇)`, input torque `u`.
@@ -177,57 +177,17 @@ impl Stepper for PendulumScene {
 
 /// The Hamiltonian pendulum of exercise 1.8, state `(q, p)`: the pendulum scene seen through
 /// `p = mℓ²·q̇`.
-pub struct HamiltonPendulumScene {
-    model: HamiltonPendulum,
-    inner: PendulumScene,
-}
+pub type HamiltonPendulumScene = ThroughMomentum<PendulumScene>;
 
-impl HamiltonPendulumScene {
-    /// A scene in the rest state.
-    pub fn new(params: &Params, settings: &EngineSettings) -> Result<Self, SceneError> {
-        Ok(HamiltonPendulumScene {
-            model: HamiltonPendulum(Pendulum::from_params(params)),
-            inner: PendulumScene::new(params, settings)?,
-        })
-    }
-}
-
-impl Stepper for HamiltonPendulumScene {
-    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.inner
-            .reset(t, &[x[0], self.model.angular_velocity(x[1])])
-    }
-
-    fn step(&mut self, _u: &[f64]) -> Result<(), StepError> {
-        self.inner.step(&[0.0])
-    }
-
-    fn state(&self, x: &mut [f64]) {
-        let mut inner = [0.0; 2];
-        self.inner.state(&mut inner);
-        x[0] = inner[0];
-        x[1] = self.model.momentum(inner[1]);
-    }
-
-    fn time(&self) -> f64 {
-        self.inner.time()
-    }
-
-    fn dt(&self) -> f64 {
-        self.inner.dt()
-    }
-
-    fn constraint_residual(&self) -> Option<f64> {
-        self.inner.constraint_residual()
-    }
-
-    fn residual_unit(&self) -> &'static str {
-        self.inner.residual_unit()
-    }
-
-    fn audit(&self) -> Vec<AuditFlag> {
-        self.inner.audit()
-    }
+/// The Hamiltonian pendulum's scene in the rest state.
+pub fn hamilton_scene(
+    params: &Params,
+    settings: &EngineSettings,
+) -> Result<HamiltonPendulumScene, SceneError> {
+    Ok(ThroughMomentum::new(
+        params,
+        PendulumScene::new(params, settings)?,
+    ))
 }
 
 #[cfg(test)]
@@ -348,8 +308,9 @@ mod tests {
     #[test]
     fn hamilton_momentum_is_ml2_qdot() {
         let p = params();
-        let model = HamiltonPendulum(Pendulum::from_params(&p));
-        let mut scene = HamiltonPendulumScene::new(&p, &settings(1.0 / 240.0, 4)).unwrap();
+        let model =
+            analytic::systems::hamilton_pendulum::HamiltonPendulum(Pendulum::from_params(&p));
+        let mut scene = hamilton_scene(&p, &settings(1.0 / 240.0, 4)).unwrap();
         let run = beside_reference(model, &mut scene, [0.5, 0.0], |_| [], 5.0);
         eprintln!("{run:?}");
         // Same physics as the pendulum scene: at ml² = 1 the errors are the pendulum's.

@@ -127,15 +127,7 @@ impl SegwayScene {
 
     /// The rod `B − A` and its rate.
     fn rod(&self) -> ((f64, f64), (f64, f64)) {
-        let (a, b) = (
-            self.world.position(self.wheel),
-            self.world.position(self.body),
-        );
-        let (va, vb) = (
-            self.world.velocity(self.wheel),
-            self.world.velocity(self.body),
-        );
-        ((b.0 - a.0, b.1 - a.1), (vb.0 - va.0, vb.1 - va.1))
+        self.world.relative(self.wheel, self.body)
     }
 }
 

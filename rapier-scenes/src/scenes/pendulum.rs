@@ -25,7 +25,7 @@
 //! `| |bob − pivot| − ℓ |`, the joint's drift.
 
 use analytic::stepper::Clock;
-use analytic::systems::{hamilton_pendulum::HamiltonPendulum, pendulum::Pendulum};
+use analytic::systems::{hamilton_pendulum::ThroughMomentum, pendulum::Pendulum};
 use analytic::{AuditFlag, Params, StepError, Stepper};
 use rapier2d_f64::prelude::*;
 
@@ -65,7 +65,7 @@ pub const HAMILTON_IMPULSE: Flavour = Flavour {
     doc: "the pendulum's impulse scene through p = mℓ²q̇",
     joints: Some(Joints::Impulse),
     engine: analytic::Engine::Rapier,
-    build: |p, s| Ok(Box::new(HamiltonPendulumScene::new(p, s, Joints::Impulse)?)),
+    build: |p, s| Ok(Box::new(hamilton_scene(p, s, Joints::Impulse)?)),
 };
 
 /// The Hamiltonian pendulum's `multibody` flavour: the pendulum's, through `p = mℓ²q̇`.
@@ -74,13 +74,7 @@ pub const HAMILTON_MULTIBODY: Flavour = Flavour {
     doc: "the pendulum's multibody scene through p = mℓ²q̇",
     joints: Some(Joints::Multibody),
     engine: analytic::Engine::Rapier,
-    build: |p, s| {
-        Ok(Box::new(HamiltonPendulumScene::new(
-            p,
-            s,
-            Joints::Multibody,
-        )?))
-    },
+    build: |p, s| Ok(Box::new(hamilton_scene(p, s, Joints::Multibody)?)),
 };
 
 /// What acts at the pivot besides the joint: nothing (the book's pendulum), or a viscous
@@ -277,58 +271,15 @@ impl Stepper for PendulumScene {
 
 /// The Hamiltonian pendulum of exercise 1.8, state `(q, p)`: the pendulum scene seen through
 /// `p = mℓ²·q̇`.
-pub struct HamiltonPendulumScene {
-    model: HamiltonPendulum,
-    inner: PendulumScene,
-}
+pub type HamiltonPendulumScene = ThroughMomentum<PendulumScene>;
 
-impl HamiltonPendulumScene {
-    pub(crate) fn new(
-        params: &Params,
-        settings: &EngineSettings,
-        joints: Joints,
-    ) -> Result<Self, SceneError> {
-        Ok(HamiltonPendulumScene {
-            model: HamiltonPendulum(Pendulum::from_params(params)),
-            inner: PendulumScene::new(params, settings, joints)?,
-        })
-    }
-}
-
-impl Stepper for HamiltonPendulumScene {
-    fn reset(&mut self, t: f64, x: &[f64]) -> Result<(), StepError> {
-        self.inner
-            .reset(t, &[x[0], self.model.angular_velocity(x[1])])
-    }
-
-    fn step(&mut self, _u: &[f64]) -> Result<(), StepError> {
-        self.inner.step(&[0.0])
-    }
-
-    fn state(&self, x: &mut [f64]) {
-        let mut inner = [0.0; 2];
-        self.inner.state(&mut inner);
-        x[0] = inner[0];
-        x[1] = self.model.momentum(inner[1]);
-    }
-
-    fn time(&self) -> f64 {
-        self.inner.time()
-    }
-
-    fn dt(&self) -> f64 {
-        self.inner.dt()
-    }
-
-    fn constraint_residual(&self) -> Option<f64> {
-        self.inner.constraint_residual()
-    }
-
-    fn residual_unit(&self) -> &'static str {
-        self.inner.residual_unit()
-    }
-
-    fn audit(&self) -> Vec<AuditFlag> {
-        self.inner.audit()
-    }
+fn hamilton_scene(
+    params: &Params,
+    settings: &EngineSettings,
+    joints: Joints,
+) -> Result<HamiltonPendulumScene, SceneError> {
+    Ok(ThroughMomentum::new(
+        params,
+        PendulumScene::new(params, settings, joints)?,
+    ))
 }
